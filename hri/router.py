@@ -1,0 +1,52 @@
+"""The Zenoh router every process connects to: a Python zenoh session in router mode."""
+
+from __future__ import annotations
+
+import logging
+import signal
+import socket
+import threading
+import time
+
+from .bus import zenoh_config
+from .settings import endpoint_host
+
+log = logging.getLogger("hri.router")
+
+
+def main(settings, *, stop: threading.Event | None = None, ready: threading.Event | None = None) -> int:
+    """Run the router until SIGINT/SIGTERM or ``stop``."""
+    import zenoh
+
+    stop = stop or threading.Event()
+    if threading.current_thread() is threading.main_thread():
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda *_: stop.set())
+    with zenoh.open(zenoh_config(settings, mode="router")) as session:
+        log.info("router %s listening on %s", session.zid(), ", ".join(settings.listen))
+        if ready is not None:
+            ready.set()
+        while not stop.wait(0.2):
+            pass
+    log.info("router down")
+    return 0
+
+
+def wait_for_port(endpoint: str, timeout: float = 10.0) -> bool:
+    """True once something accepts TCP connections at a ``tcp/host:port`` endpoint."""
+    host = endpoint_host(endpoint)
+    port = int(endpoint.rsplit(":", 1)[1])
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            with socket.create_connection((host, port), timeout=0.5):
+                return True
+        except OSError:
+            time.sleep(0.05)
+    return False
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]

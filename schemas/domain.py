@@ -1,0 +1,186 @@
+"""Domain files: attributes and their observability, actions, contexts, intentions, HTN methods.
+
+One representation serves belief updates, intention MDPs, the task planner and the task
+executor (thesis 6.6.1): an action is ``(name, preconditions, target, postconditions)`` (3.2.1).
+
+Fact patterns are ``[subject, predicate, value]`` lists whose items may be variables ``$name``.
+A precondition list is a conjunction of patterns, ``{not: [s, p, v]}`` (no such fact holds) and
+``{neq: [$a, $b]}`` (two bindings differ). Postconditions are patterns whose variables are all
+bound by the parameters or the preconditions.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from .enums import Observability
+from .facts import Value
+
+Term = str | float | bool
+Pattern = Annotated[list[Term], Field(min_length=3, max_length=3)]
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Not(Strict):
+    not_: Pattern = Field(alias="not")
+    model_config = ConfigDict(extra="forbid", populate_by_name=True)
+
+
+class Neq(Strict):
+    neq: Annotated[list[Term], Field(min_length=2, max_length=2)]
+
+
+Condition = Pattern | Not | Neq
+
+
+class ObservabilityRule(Strict):
+    """When a partially observable attribute is perceived (3.2.1)."""
+
+    kind: Literal["container_open", "touch", "never", "visible"] = Field(
+        description=(
+            "'container_open': seen only when the container holding it is open and not opaque; "
+            "'touch': perceived only when the agent's hand touches the entity; "
+            "'never': not perceivable; 'visible': like a fully observable one."
+        )
+    )
+
+
+class Attribute(Strict):
+    """A predicate of the domain and how agents perceive it."""
+
+    observability: Observability = Observability.FULLY
+    rule: ObservabilityRule | None = None
+    values: list[Value] | None = Field(default=None, description="Closed set of values, if any.")
+    geometric: bool = Field(default=False, description="Computed by situation assessment from geometry.")
+
+    @model_validator(mode="after")
+    def _rule_matches(self) -> "Attribute":
+        if self.observability is Observability.PARTIALLY and self.rule is None:
+            raise ValueError("a partially observable attribute needs a rule")
+        return self
+
+
+class Action(Strict):
+    """``(name, preconditions, target, postconditions)`` with typed parameters."""
+
+    parameters: dict[str, str] = Field(description="Variable name -> entity type (or 'agent', 'human', 'location').")
+    target: str = Field(description="Variable whose entity the action acts on, e.g. '$object'.")
+    preconditions: list[Condition] = Field(default_factory=list)
+    postconditions: list[Pattern] = Field(default_factory=list)
+    cost: float = Field(default=1.0, gt=0.0)
+    agents: list[str] = Field(default_factory=lambda: ["human", "robot"], description="Who may perform it.")
+    observation: Literal["body", "hand", "approach_leave"] = Field(
+        default="hand",
+        description="Geometric signature used for detection (4.2.3-4.2.4): body distance, hand distance, or hand approach-and-leave.",
+    )
+
+    @field_validator("target")
+    @classmethod
+    def _target_is_var(cls, v: str) -> str:
+        if not v.startswith("$"):
+            raise ValueError(f"target must be a variable like '$object', got '{v}'")
+        return v
+
+    @model_validator(mode="after")
+    def _vars_bound(self) -> "Action":
+        bound = {f"${p}" for p in self.parameters}
+        for cond in self.preconditions:
+            if isinstance(cond, list):
+                bound |= {t for t in cond if isinstance(t, str) and t.startswith("$")}
+        if self.target not in bound:
+            raise ValueError(f"target {self.target} is not a parameter")
+        for post in self.postconditions:
+            free = [t for t in post if isinstance(t, str) and t.startswith("$") and t not in bound]
+            if free:
+                raise ValueError(f"postcondition {post} uses unbound variable(s) {free}")
+        return self
+
+
+class Context(Strict):
+    """A context variable that motivates intentions (4.2.1)."""
+
+    values: list[Value] = Field(default_factory=lambda: [True, False], min_length=2)
+    prior: list[float] | None = Field(default=None, description="Prior over values when not observed.")
+
+
+class LikertCounts(Strict):
+    """Answers of a questionnaire used to learn a context-to-intention table (formula 5.1)."""
+
+    counts: list[int] = Field(min_length=2, description="Number of answers for each Likert level, lowest first.")
+
+
+class Intention(Strict):
+    """A known intention: its goal and the contexts that influence it (4.2.1, 4.2.2)."""
+
+    goal: list[Condition] = Field(min_length=1, description="Facts that hold once the intention is achieved.")
+    final_action: str | None = Field(default=None, description="Action whose execution achieves the goal, if any.")
+    contexts: list[str] = Field(default_factory=list)
+    table: dict[str, float] | None = Field(
+        default=None,
+        description="P(intention=true | contexts), keyed by 'ctx1=v1,ctx2=v2' ('' for no context).",
+    )
+    likert: dict[str, LikertCounts] | None = Field(default=None, description="Same keys as table, learnt with 5.1.")
+    relevant: list[str] = Field(
+        default_factory=list, description="Predicates of the intention's MDP state space (empty: derived from the goal)."
+    )
+
+
+class Method(Strict):
+    """An HTN method (6.4): decomposes a task into subtasks under preconditions."""
+
+    task: str
+    parameters: dict[str, str] = Field(default_factory=dict)
+    preconditions: list[Condition] = Field(default_factory=list)
+    subtasks: list[list[Term]] = Field(description="Each subtask: [name, arg1, arg2, ...] with variables.")
+
+
+class GoalSpec(Strict):
+    """A goal the tablet may give (6.3.2): a task with typed parameters."""
+
+    task: str
+    parameters: dict[str, str] = Field(default_factory=dict)
+    description: str = ""
+
+
+class DistanceThresholds(Strict):
+    """Upper bounds in metres of close / medium / far; beyond far is out_of_range."""
+
+    close: float = Field(gt=0)
+    medium: float = Field(gt=0)
+    far: float = Field(gt=0)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "DistanceThresholds":
+        if not self.close < self.medium < self.far:
+            raise ValueError("thresholds must satisfy close < medium < far")
+        return self
+
+
+class Domain(Strict):
+    """A domain file."""
+
+    name: str
+    types: dict[str, str | None] = Field(default_factory=dict, description="Entity type -> parent type.")
+    attributes: dict[str, Attribute] = Field(default_factory=dict)
+    actions: dict[str, Action] = Field(default_factory=dict)
+    contexts: dict[str, Context] = Field(default_factory=dict)
+    intentions: dict[str, Intention] = Field(default_factory=dict)
+    methods: list[Method] = Field(default_factory=list)
+    goals: dict[str, GoalSpec] = Field(default_factory=dict)
+    body_distance: DistanceThresholds = Field(default_factory=lambda: DistanceThresholds(close=1.0, medium=2.5, far=5.0))
+    hand_distance: DistanceThresholds = Field(default_factory=lambda: DistanceThresholds(close=0.15, medium=0.5, far=1.2))
+
+    @model_validator(mode="after")
+    def _references(self) -> "Domain":
+        for name, intention in self.intentions.items():
+            for c in intention.contexts:
+                if c not in self.contexts:
+                    raise ValueError(f"intention '{name}' uses unknown context '{c}'")
+            if intention.final_action and intention.final_action not in self.actions:
+                raise ValueError(f"intention '{name}' names unknown final_action '{intention.final_action}'")
+        return self

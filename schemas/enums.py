@@ -1,0 +1,164 @@
+"""Closed vocabularies of the thesis, one ``enum.Enum`` each.
+
+Every member carries a docstring-like description in ``__doc__`` of the class or in the
+comment of the section it comes from, so that a reader of a message knows what a value means.
+"""
+
+from __future__ import annotations
+
+from enum import Enum
+
+
+class _Doc(str, Enum):
+    """A string enum whose members carry a description: ``Member = ("value", "text")``."""
+
+    def __new__(cls, value: str, doc: str = ""):
+        obj = str.__new__(cls, value)
+        obj._value_ = value
+        obj.__doc__ = doc
+        return obj
+
+    def __str__(self) -> str:
+        return self.value
+
+
+class Observability(_Doc):
+    """Observability class of an attribute (thesis 3.2.1)."""
+
+    FULLY = ("fully_observable", "Perceived whenever the entity is visible (e.g. an object's position).")
+    PARTIALLY = ("partially_observable", "Perceived only under a rule (contents of a closed box, temperature on touch).")
+
+
+class DistanceClass(_Doc):
+    """Qualitative distance between an agent part and a target (thesis 3.4, 4.2.3)."""
+
+    CLOSE = ("close", "Within manipulation range.")
+    MEDIUM = ("medium", "A few steps away.")
+    FAR = ("far", "In the same room, far away.")
+    OUT_OF_RANGE = ("out_of_range", "Not in the same space or beyond the far threshold.")
+
+
+class EntityKind(_Doc):
+    """What a tracked entity is."""
+
+    ROBOT = ("robot", "The robot itself.")
+    HUMAN = ("human", "A tracked human.")
+    OBJECT = ("object", "A movable object.")
+    FURNITURE = ("furniture", "Static furniture, surfaces and containers.")
+    BODY_PART = ("body_part", "A head, hand or body of an agent.")
+    LOCATION = ("location", "A named location or room.")
+    AREA = ("area", "An activity area (thesis 12.3).")
+
+
+class KnowledgeLevel(_Doc):
+    """Knowledge of a user in a task (thesis 10.2.1)."""
+
+    NEW = ("new", "Never performed the task.")
+    BEGINNER = ("beginner", "Achieved the task once; may still need explanations.")
+    INTERMEDIATE = ("intermediate", "Performs the task without guidance.")
+    EXPERT = ("expert", "Performed the task without guidance repeatedly.")
+
+
+class Modality(_Doc):
+    """Plan management modality (thesis 6.3)."""
+
+    ROBOT_LEADER = ("robot_leader", "The robot computes, explains and leads the plan.")
+    HUMAN_LEADER = ("human_leader", "The robot follows commands from the tablet.")
+    EQUAL_PARTNERS = ("equal_partners", "The robot helps without negotiating the plan.")
+
+
+class Commitment(_Doc):
+    """Human commitment to a joint task, hidden variable of the collaborative planners (7.4)."""
+
+    ENGAGED = ("engaged", "Actively participating.")
+    NOT_ENGAGED = ("not_engaged", "Momentarily not participating; expected to resume.")
+    NOT_INTERESTED = ("not_interested", "Abandoned the task.")
+
+
+class TaskState(_Doc):
+    """Lifecycle of a task or action request (thesis 6.5, 7.3)."""
+
+    PENDING = ("pending", "Received, waiting for its causal links or resources.")
+    RUNNING = ("running", "Being executed or monitored.")
+    PAUSED = ("paused", "Suspended by a pause command or a safety rule.")
+    SUCCEEDED = ("succeeded", "Completed; postconditions hold.")
+    FAILED = ("failed", "Could not be completed.")
+    CANCELLED = ("cancelled", "Stopped on request before completion.")
+
+
+class GoalState(_Doc):
+    """Progress of a goal (thesis 2.3, goal management)."""
+
+    RECEIVED = ("received", "Accepted by goal management.")
+    REJECTED = ("rejected", "Refused: unknown goal, bad parameters or impossible.")
+    PLANNING = ("planning", "A plan is being computed.")
+    EXECUTING = ("executing", "A plan is being managed.")
+    ACHIEVED = ("achieved", "The goal holds.")
+    FAILED = ("failed", "No plan, or the plan failed and replanning did not help.")
+    CANCELLED = ("cancelled", "Cancelled by a user or by a higher-priority goal.")
+
+
+class PlanState(_Doc):
+    """State of the shared plan (thesis 6.5)."""
+
+    NONE = ("none", "No plan.")
+    PROPOSED = ("proposed", "Computed, being explained or negotiated.")
+    EXECUTING = ("executing", "Being managed.")
+    REPLANNING = ("replanning", "A failure led to a replan request.")
+    SUCCEEDED = ("succeeded", "Every stream completed.")
+    FAILED = ("failed", "Aborted.")
+
+
+class RobotCommandKind(_Doc):
+    """Primitive robot commands the simulator and the task executor share."""
+
+    MOVE_TO = ("move_to", "Move the base to a location or pose.")
+    LOOK_AT = ("look_at", "Turn the head toward a target.")
+    REACH = ("reach", "Move the hand to a target.")
+    GRASP = ("grasp", "Close the gripper on the reached object.")
+    RELEASE = ("release", "Open the gripper.")
+    HANDOVER = ("handover", "Extend the arm to a handover pose.")
+    RETRACT = ("retract", "Bring the arm back to rest.")
+    PAUSE = ("pause", "Suspend the current motion at once.")
+    RESUME = ("resume", "Continue the suspended motion.")
+    STOP = ("stop", "Abort every motion; has priority over everything.")
+    SET_SPEED = ("set_speed", "Scale motion speed.")
+
+
+class CommandState(_Doc):
+    """Progress of a robot command (``robot/state``)."""
+
+    ACCEPTED = ("accepted", "Command accepted.")
+    RUNNING = ("running", "In progress.")
+    PAUSED = ("paused", "Suspended.")
+    SUCCEEDED = ("succeeded", "Done.")
+    FAILED = ("failed", "Could not be done (e.g. out of reach).")
+    CANCELLED = ("cancelled", "Stopped.")
+
+
+class UiCommandKind(_Doc):
+    """What a tablet user can send (thesis 6.3.2, 10.5, 13.2.2)."""
+
+    PAUSE = ("pause", "Pause the robot.")
+    RESUME = ("resume", "Resume the robot.")
+    STOP = ("stop", "Stop the robot; highest priority.")
+    ANSWER = ("answer", "Answer a question of the robot.")
+    CANCEL_GOAL = ("cancel_goal", "Cancel a goal.")
+
+
+class Severity(_Doc):
+    """Diagnostic severity."""
+
+    INFO = ("info", "Informational.")
+    WARNING = ("warning", "Something was dropped or degraded.")
+    ERROR = ("error", "A failure that needs attention.")
+
+
+class EventKind(_Doc):
+    """Perception events (``perception/events``)."""
+
+    TOUCH = ("touch", "The robot's gripper touched an entity.")
+    SPEECH = ("speech", "A human said something.")
+    BUTTON = ("button", "A button was pressed.")
+    LABEL = ("label", "A named moment of the scenario timeline.")
+    CONTEXT = ("context", "A context variable changed value (4.2.1).")

@@ -1,0 +1,36 @@
+"""Robot commands and robot state (``robot/commands``, ``robot/state``)."""
+
+from __future__ import annotations
+
+from pydantic import Field
+
+from .base import Message, Pose
+from .enums import CommandState, RobotCommandKind
+
+
+class RobotCommand(Message):
+    """A primitive motion command. ``stop`` has priority over every other command."""
+
+    command_id: str = Field(min_length=1)
+    kind: RobotCommandKind
+    target: str | None = Field(default=None, description="Entity or location id.")
+    pose: Pose | None = None
+    speed: float | None = Field(default=None, gt=0.0, le=2.0, description="Speed scale for set_speed.")
+    task_id: str | None = None
+
+
+class RobotState(Message):
+    """What the robot does, and how its last command is going."""
+
+    base: Pose
+    hand: Pose
+    head_target: str | None = None
+    holding: str | None = None
+    command_id: str | None = None
+    command_kind: RobotCommandKind | None = None
+    command_state: CommandState | None = None
+    progress: float = Field(default=0.0, ge=0.0, le=1.0)
+    reason: str = ""
+    paused: bool = False
+    stopped: bool = False
+    speed: float = 1.0

@@ -1,0 +1,156 @@
+"""Scenario files: a world, agents, contexts, a timeline of what humans do, and expectations
+(architecture section 5)."""
+
+from __future__ import annotations
+
+from typing import Annotated, ClassVar, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from .facts import Value
+from .world import XY, World
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class Start(Strict):
+    position: XY
+    yaw: float = 0.0
+
+
+class RobotSpec(Strict):
+    id: str = "robot"
+    start: Start
+    arm_reach: float = Field(default=0.85, gt=0)
+    speed: float = Field(default=0.6, gt=0, description="Base speed m/s.")
+    head_height: float = Field(default=1.35, gt=0)
+    fov: float = Field(default=2.0, gt=0, description="Horizontal field of view, radians.")
+    model: Literal["mobile_manipulator", "pr2_like"] = "mobile_manipulator"
+
+
+class HumanSpec(Strict):
+    id: str
+    start: Start
+    height: float = Field(default=1.75, gt=0)
+    reach: float = Field(default=0.75, gt=0)
+    speed: float = Field(default=1.0, gt=0, description="Walking speed m/s.")
+    fov: float = Field(default=2.1, gt=0, description="Horizontal field of view, radians.")
+    present: bool = Field(default=True, description="False: starts outside the scene.")
+    monitored: bool = True
+
+
+class Agents(Strict):
+    robot: RobotSpec
+    humans: list[HumanSpec] = Field(default_factory=list)
+
+
+StepKind = Literal[
+    "walk_to", "reach", "take", "place", "put_in", "open", "close", "leave", "come_back",
+    "turn_to", "look_at", "say", "wait", "label", "set_context", "retract", "act",
+]
+
+
+class Step(Strict):
+    """One step of a human's timeline. Steps of one agent run in order; ``at`` delays a start."""
+
+    do: StepKind
+    agent: str | None = Field(default=None, description="Omitted only for 'label' and 'set_context'.")
+    at: float | None = Field(default=None, ge=0, description="Do not start before this time (s).")
+    target: str | None = None
+    object: str | None = None
+    text: str | None = None
+    duration: float | None = Field(default=None, ge=0)
+    label: str | None = None
+    context: dict[str, Value] | None = None
+    action: str | None = Field(
+        default=None, description="Domain action this step performs, told as ground truth (e.g. 'take')."
+    )
+    parameters: dict[str, str] = Field(default_factory=dict)
+
+    @model_validator(mode="after")
+    def _fields(self) -> "Step":
+        if self.do not in ("label", "set_context") and not self.agent:
+            raise ValueError(f"step '{self.do}' needs an agent")
+        if self.do == "label" and not self.label:
+            raise ValueError("a 'label' step needs label")
+        if self.do == "set_context" and not self.context:
+            raise ValueError("a 'set_context' step needs context: {name: value}")
+        if self.do in ("walk_to", "reach", "take", "place", "put_in", "open", "close", "turn_to", "look_at") and not (
+            self.target or self.object
+        ):
+            raise ValueError(f"step '{self.do}' needs a target")
+        if self.do == "say" and not self.text:
+            raise ValueError("a 'say' step needs text")
+        return self
+
+
+When = float | Literal["end", "start"] | str
+
+
+class Expectation(Strict):
+    """What must hold, and when. Exactly one kind per expectation."""
+
+    at: When | None = Field(default=None, description="'end', a time in seconds, or a timeline label.")
+    within: float | None = Field(default=None, gt=0, description="Some time within this many seconds of the start (or of 'after').")
+    after: str | None = Field(default=None, description="Label the 'within' window starts at.")
+    name: str | None = None
+
+    belief: dict | None = None
+    fact: dict | None = None
+    divergence: dict | None = None
+    visible: dict | None = None
+    intention: dict | None = None
+    action_detected: dict | None = None
+    utterance_contains: str | None = None
+    goal: dict | None = None
+    plan: dict | None = None
+    task: dict | None = None
+    robot: dict | None = None
+    warning: dict | None = None
+    knowledge: dict | None = None
+    guide: dict | None = None
+
+    KINDS: ClassVar[tuple[str, ...]] = (
+        "belief", "fact", "divergence", "visible", "intention", "action_detected", "utterance_contains",
+        "goal", "plan", "task", "robot", "warning", "knowledge", "guide",
+    )
+
+    @property
+    def kind(self) -> str:
+        return next(k for k in self.KINDS if getattr(self, k) is not None)
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> "Expectation":
+        kinds = [k for k in self.KINDS if getattr(self, k) is not None]
+        if len(kinds) != 1:
+            raise ValueError(f"an expectation needs exactly one of {', '.join(self.KINDS)}; got {kinds or 'none'}")
+        if (self.at is None) == (self.within is None):
+            raise ValueError("an expectation needs exactly one of 'at' or 'within'")
+        return self
+
+
+class Scenario(Strict):
+    name: str
+    description: str = ""
+    domain: str = Field(description="Domain file name (domains/NAME.yaml) or a path.")
+    world: str | World = Field(description="World file name (worlds/NAME.yaml), a path, or inline.")
+    seed: int = 0
+    rate_hz: float = Field(default=20.0, gt=0, le=1000)
+    duration: float = Field(gt=0, description="Simulated seconds to run.")
+    pose_noise: float = Field(default=0.0, ge=0, description="Std-dev (m) of seeded Gaussian pose noise.")
+    agents: Agents
+    contexts: dict[str, Value] = Field(default_factory=dict)
+    timeline: list[Step] = Field(default_factory=list)
+    expect: list[Expectation] = Field(default_factory=list)
+    belief_source: Annotated[str, Field(description="Whose belief the intention graphs use: 'human' or 'robot'.")] = "human"
+    ground_truth_actions: bool = Field(default=True, description="Belief management applies timeline actions (test mode).")
+
+    @model_validator(mode="after")
+    def _agents_known(self) -> "Scenario":
+        ids = {self.agents.robot.id} | {h.id for h in self.agents.humans}
+        for i, step in enumerate(self.timeline):
+            if step.agent and step.agent not in ids:
+                raise ValueError(f"timeline[{i}] names unknown agent '{step.agent}'")
+        return self

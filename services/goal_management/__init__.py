@@ -1,0 +1,1 @@
+"""The `goal_management` service (see hri/dataflow.py for what it consumes and produces)."""

@@ -1,0 +1,1 @@
+"""The `guide` service (see hri/dataflow.py for what it consumes and produces)."""

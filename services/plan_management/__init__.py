@@ -1,0 +1,1 @@
+"""The `plan_management` service (see hri/dataflow.py for what it consumes and produces)."""

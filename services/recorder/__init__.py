@@ -1,0 +1,1 @@
+"""The `recorder` service (see hri/dataflow.py for what it consumes and produces)."""

@@ -1,0 +1,1 @@
+"""The `situation_assessment` service (see hri/dataflow.py for what it consumes and produces)."""

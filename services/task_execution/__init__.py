@@ -1,0 +1,1 @@
+"""The `task_execution` service (see hri/dataflow.py for what it consumes and produces)."""

@@ -1,0 +1,1 @@
+"""The `web` service (see hri/dataflow.py for what it consumes and produces)."""
