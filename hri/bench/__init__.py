@@ -1,0 +1,57 @@
+"""``hri bench SUITE``: speed and memory, as ratios against baselines run in the same process.
+
+Each suite is a module ``hri.bench.NAME`` with ``run(args) -> list[Result]`` and optionally
+``add_arguments(parser)``. The command prints one JSON document:
+``{"suite", "machine", "results": [{"metric", "value", "unit", "baseline", "ratio", "params"}]}``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import sys
+
+from ._common import Result, machine
+
+SUITES = {
+    "bus": "typed bus vs raw zenoh-python: throughput ratio and added latency",
+    "sim": "simulator real-time factor and perception tick time per world",
+    "observer": "situation assessment and belief update time vs entities and humans",
+    "replay": "recording throughput and loss, replay speed with --check",
+    "web": "bus-to-browser and tap-to-bus latency in a real browser",
+}
+
+
+def _load(name: str):
+    try:
+        return importlib.import_module(f"hri.bench.{name}")
+    except ModuleNotFoundError as exc:
+        if exc.name == f"hri.bench.{name}":
+            return None
+        raise
+
+
+def register(sub, add_common) -> None:
+    p = sub.add_parser("bench", help="run a benchmark suite; prints JSON")
+    p.add_argument("suite", choices=sorted(SUITES))
+    p.add_argument("--quick", action="store_true", help="fewer repetitions (for smoke tests)")
+    p.add_argument("--output", help="also write the JSON here")
+    p.set_defaults(func=cmd_bench)
+
+
+def cmd_bench(args) -> int:
+    mod = _load(args.suite)
+    if mod is None:
+        print(f"hri bench: suite '{args.suite}' is not available yet", file=sys.stderr)
+        return 2
+    results: list[Result] = mod.run(args)
+    doc = {"suite": args.suite, "machine": machine(), "results": [r.as_dict() for r in results]}
+    text = json.dumps(doc, indent=2)
+    print(text)
+    if args.output:
+        with open(args.output, "w") as f:
+            f.write(text + "\n")
+    return 0
+
+
+__all__ = ["Result", "SUITES", "machine", "register"]
