@@ -78,38 +78,35 @@ class Worker:
 
     def __init__(self, name: str) -> None:
         self._q: queue.SimpleQueue = queue.SimpleQueue()
-        self._pending = 0
-        self._lock = threading.Condition()
+        self._submitted = 0
+        self._done = 0
         self._thread = threading.Thread(target=self._run, name=f"bus-worker-{name}", daemon=True)
         self._thread.start()
 
     def submit(self, fn: Callable[[], None]) -> None:
-        with self._lock:
-            self._pending += 1
+        self._submitted += 1  # only Zenoh/caller threads write it; reads are approximate by design
         self._q.put(fn)
 
     def _run(self) -> None:
+        get = self._q.get
         while True:
-            fn = self._q.get()
+            fn = get()
             if fn is self._STOP:
                 return
             try:
                 fn()
             except Exception:  # a handler bug must not kill the worker
                 log.exception("handler failed")
-            finally:
-                with self._lock:
-                    self._pending -= 1
-                    self._lock.notify_all()
+            self._done += 1
 
     def wait_idle(self, timeout: float = 5.0) -> bool:
+        """Wait until everything submitted so far has run (polling; for tests and shutdown)."""
+        target = self._submitted
         deadline = time.monotonic() + timeout
-        with self._lock:
-            while self._pending:
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    return False
-                self._lock.wait(left)
+        while self._done < target:
+            if time.monotonic() > deadline:
+                return False
+            time.sleep(0.001)
         return True
 
     def stop(self) -> None:
@@ -161,9 +158,8 @@ class BaseBus:
         with self._seq_lock:
             seq = self._seq[full]
             self._seq[full] += 1
-        stamped = msg.stamped(self.service, seq, self.stamp if stamp is None else stamp)
         self.stats.published[template] += 1
-        return full, stamped.to_json()
+        return full, encode_stamped(msg, self.service, seq, self.stamp if stamp is None else stamp)
 
     def decode(self, key: str, payload: bytes) -> tuple[Message, Delivery] | None:
         """Validate a payload against its key's model; on failure drop, count and report."""
@@ -183,7 +179,7 @@ class BaseBus:
             self._reject(key, f"{spec.model.__name__} without header")
             return None
         self.stats.received[spec.template] += 1
-        return msg, Delivery(key=key, template=spec.template, params=params)
+        return msg, Delivery(key=key, template=spec.template, params=dict(params))
 
     def _reject(self, key: str, reason: str) -> None:
         self.stats.dropped[key] += 1
@@ -218,6 +214,37 @@ class BaseBus:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def encode_stamped(msg: Message, source: str, seq: int, stamp: float) -> bytes:
+    """JSON of ``msg`` with its header, without copying or re-validating the model.
+
+    Equal to ``msg.stamped(source, seq, stamp).to_json()`` (a unit test checks it).
+    """
+    if stamp < 0 or seq < 0:
+        raise ValueError("stamp and seq must be >= 0")
+    body = msg.__pydantic_serializer__.to_json(msg, by_alias=True, exclude={"header"})
+    header = (
+        '{"header":{"schema":%s,"version":%d,"source":%s,"seq":%d,"stamp":%s}'
+        % (_SCHEMA_JSON[type(msg)], msg.SCHEMA_VERSION, json.dumps(source), seq, _float_json(stamp))
+    ).encode()
+    return header + (b"," + body[1:] if len(body) > 2 else b"}")
+
+
+class _SchemaNames(dict):
+    def __missing__(self, cls):
+        self[cls] = json.dumps(cls.schema_name())
+        return self[cls]
+
+
+_SCHEMA_JSON = _SchemaNames()
+
+
+def _float_json(x: float) -> str:
+    """Float formatting identical to pydantic's JSON output."""
+    from pydantic_core import to_json
+
+    return to_json(float(x)).decode()
 
 
 def zenoh_config(settings, mode: str = "client"):

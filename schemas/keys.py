@@ -89,6 +89,7 @@ QUERY_ERROR_MODEL = DbError
 ALIVE = "alive/{service}"
 
 BY_TEMPLATE: dict[str, KeySpec] = {k.template: k for k in KEYS}
+_ORDERED = sorted(KEYS, key=lambda k: (len(k.params), -len(k.template)))
 
 
 class UnknownKey(KeyError):
@@ -120,14 +121,17 @@ def pattern(ns: str, template: str) -> str:
     return f"{ns}/{spec(template).wildcard}"
 
 
+@lru_cache(maxsize=4096)
 def match(ns: str, full_key: str) -> tuple[KeySpec, dict[str, str]] | None:
-    """The spec and placeholder values of a concrete key, or None if outside the key space."""
+    """The spec and placeholder values of a concrete key, or None if outside the key space.
+
+    Cached: callers must not mutate the returned dict."""
     prefix = ns + "/"
     if not full_key.startswith(prefix):
         return None
     rel = full_key[len(prefix):]
     # Most specific template first: fewer placeholders wins (beliefs/x/divergences vs beliefs/{agent}).
-    for s in sorted(KEYS, key=lambda k: (len(k.params), -len(k.template))):
+    for s in _ORDERED:
         m = s.regex().match(rel)
         if m:
             return s, m.groupdict()
