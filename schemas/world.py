@@ -22,6 +22,7 @@ class Strict(BaseModel):
 class Room(Strict):
     id: str
     polygon: list[XY] = Field(min_length=3)
+    door: XY | None = Field(default=None, description="Where humans leave and come back (timeline leave / come_back).")
 
 
 class Location(Strict):

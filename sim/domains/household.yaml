@@ -1,0 +1,343 @@
+# The household domain of the robot observer (thesis ch. 3-5): Sally and Anne (3.1), Greg's
+# table / shelf / kitchen (4.4) and the user-study household (5.1).
+#
+# Conventions (docs/scenarios.md, "Domains"):
+# * isAt is a location id, or the id of the agent holding the entity (a 'take' makes the object's
+#   isAt the human, as in 4.4.3: "bottle_isAt == human").
+# * "none" is the value of a relation that holds for no entity: an empty hand (hasObject none),
+#   an object in no container (isIn none), a human outside every room (isInRoom none).
+# * In intention goals, $human is the human whose intention it is.
+name: household
+
+types:
+  entity: null
+  agent: entity
+  human: agent
+  robot: agent
+  location: entity
+  room: entity
+  area: entity
+  furniture: entity
+  surface: furniture
+  table: surface
+  shelf: surface
+  counter: surface
+  sofa: furniture
+  chair: furniture
+  object: entity
+  container: object
+  basket: container
+  box: container
+  cookie_box: box
+  vessel: object
+  glass: vessel
+  bottle: vessel
+  mug: vessel
+  ball: object
+  book: object
+  keys: object
+  food: object
+  cookies: food
+
+attributes:
+  isAt:
+    observability: fully_observable
+    geometric: true
+  isOn:
+    observability: fully_observable
+    geometric: true
+  isIn:
+    observability: partially_observable
+    rule: {kind: container_open}
+  isInRoom:
+    observability: fully_observable
+    geometric: true
+  isOpen:
+    observability: fully_observable
+    values: [true, false]
+  hasObject:
+    observability: fully_observable
+  capacity:
+    observability: partially_observable
+    rule: {kind: container_open}
+    values: [0, 1]
+  contents:
+    observability: partially_observable
+    rule: {kind: container_open}
+  temperature:
+    observability: partially_observable
+    rule: {kind: touch}
+    values: [hot, warm, cold]
+  isVisibleBy:
+    observability: fully_observable
+    geometric: true
+  isReachableBy:
+    observability: fully_observable
+    geometric: true
+  isNextTo:
+    observability: fully_observable
+    geometric: true
+  isMoving:
+    observability: fully_observable
+    geometric: true
+    values: [true, false]
+  isMovingToward:
+    observability: fully_observable
+    geometric: true
+  isOrientedToward:
+    observability: fully_observable
+    geometric: true
+  pose:
+    observability: fully_observable
+    geometric: true
+  hasDrunk:
+    observability: fully_observable
+    values: [true, false]
+  hasEaten:
+    observability: fully_observable
+    values: [true, false]
+  isReading:
+    observability: fully_observable
+
+actions:
+  move:
+    parameters: {agent: agent, location: location}
+    target: $location
+    observation: body
+    preconditions:
+      - {not: [$agent, isAt, $location]}
+    postconditions:
+      - [$agent, isAt, $location]
+  take:
+    parameters: {agent: agent, object: object, location: location}
+    target: $object
+    observation: hand
+    preconditions:
+      - [$agent, isAt, $location]
+      - [$object, isAt, $location]
+      - [$agent, hasObject, none]
+    postconditions:
+      - [$object, isAt, $agent]
+      - [$object, isOn, none]
+      - [$object, isIn, none]
+      - [$agent, hasObject, $object]
+  place:
+    parameters: {agent: agent, object: object, location: location}
+    target: $location
+    observation: hand
+    preconditions:
+      - [$agent, hasObject, $object]
+      - [$agent, isAt, $location]
+    postconditions:
+      - [$object, isAt, $location]
+      - [$agent, hasObject, none]
+  put_in:
+    parameters: {agent: agent, object: object, container: container, location: location}
+    target: $container
+    observation: hand
+    preconditions:
+      - [$agent, hasObject, $object]
+      - [$agent, isAt, $location]
+      - [$container, isAt, $location]
+      - [$container, isOpen, true]
+      - {neq: [$object, $container]}
+    postconditions:
+      - [$object, isIn, $container]
+      - [$object, isAt, $location]
+      - [$agent, hasObject, none]
+  open:
+    parameters: {agent: agent, container: container, location: location}
+    target: $container
+    observation: hand
+    preconditions:
+      - [$agent, isAt, $location]
+      - [$container, isAt, $location]
+      - [$container, isOpen, false]
+    postconditions:
+      - [$container, isOpen, true]
+  close:
+    parameters: {agent: agent, container: container, location: location}
+    target: $container
+    observation: hand
+    preconditions:
+      - [$agent, isAt, $location]
+      - [$container, isAt, $location]
+      - [$container, isOpen, true]
+    postconditions:
+      - [$container, isOpen, false]
+  fill:
+    parameters: {agent: agent, container: vessel, source: vessel, location: location}
+    target: $container
+    observation: approach_leave
+    preconditions:
+      - [$agent, hasObject, $source]
+      - [$source, capacity, 1]
+      - [$agent, isAt, $location]
+      - [$container, isAt, $location]
+      - {neq: [$container, $source]}
+    postconditions:
+      - [$container, capacity, 1]
+  drink:
+    parameters: {agent: human, container: vessel, location: location}
+    target: $container
+    observation: hand
+    preconditions:
+      - [$agent, isAt, $location]
+      - [$container, isAt, $location]
+      - [$container, capacity, 1]
+    postconditions:
+      - [$container, capacity, 0]
+      - [$agent, hasDrunk, true]
+  eat_cookie:
+    parameters: {agent: human, box: cookie_box, location: location}
+    target: $box
+    observation: hand
+    preconditions:
+      - [$agent, isAt, $location]
+      - [$box, isAt, $location]
+      - [$box, isOpen, true]
+      - [$box, capacity, 1]
+    postconditions:
+      - [$box, capacity, 0]
+      - [$agent, hasEaten, true]
+  fill_box:
+    parameters: {agent: agent, box: cookie_box, supply: food, location: location}
+    target: $box
+    observation: hand
+    preconditions:
+      - [$agent, hasObject, $supply]
+      - [$agent, isAt, $location]
+      - [$box, isAt, $location]
+      - [$box, isOpen, true]
+    postconditions:
+      - [$box, capacity, 1]
+  read:
+    parameters: {agent: human, book: book}
+    target: $book
+    observation: hand
+    preconditions:
+      - [$agent, hasObject, $book]
+    postconditions:
+      - [$agent, isReading, $book]
+  give:
+    parameters: {agent: agent, object: object, receiver: agent, location: location}
+    target: $receiver
+    observation: hand
+    preconditions:
+      - [$agent, hasObject, $object]
+      - [$receiver, hasObject, none]
+      - [$agent, isAt, $location]
+      - [$receiver, isAt, $location]
+      - {neq: [$agent, $receiver]}
+    postconditions:
+      - [$object, isAt, $receiver]
+      - [$receiver, hasObject, $object]
+      - [$agent, hasObject, none]
+  leave:
+    parameters: {agent: human, room: room}
+    target: $room
+    observation: body
+    agents: [human]
+    preconditions:
+      - [$agent, isInRoom, $room]
+    postconditions:
+      - [$agent, isInRoom, none]
+      - [$agent, isAt, none]
+  enter:
+    parameters: {agent: human, room: room}
+    target: $room
+    observation: body
+    agents: [human]
+    preconditions:
+      - [$agent, isInRoom, none]
+    postconditions:
+      - [$agent, isInRoom, $room]
+
+contexts:
+  hot_day: {values: [true, false], prior: [0.5, 0.5]}
+  already_drank: {values: [true, false], prior: [0.5, 0.5]}
+  break_time: {values: [true, false], prior: [0.5, 0.5]}
+  time_to_leave: {values: [true, false], prior: [0.5, 0.5]}
+
+# Context tables: Greg's intentions use table 4.2 of the thesis; the user-study intentions
+# (5.1) use illustrative values in the spirit of formula 5.1 (the thesis does not publish its
+# questionnaire counts); a scenario may override them with its own domain file.
+intentions:
+  drink_water:
+    goal:
+      - [$human, hasDrunk, true]
+    final_action: drink
+    contexts: [hot_day]
+    table: {"hot_day=true": 0.6, "hot_day=false": 0.4}
+    relevant: [isAt, capacity, hasObject]
+  reorder_table:
+    goal:
+      - [glass, isAt, kitchen]
+      - [bottle, isAt, kitchen]
+    final_action: place
+    contexts: [already_drank]
+    table: {"already_drank=true": 0.6, "already_drank=false": 0.4}
+    relevant: [isAt, hasObject]
+  eat_cookie:
+    goal:
+      - [$human, hasEaten, true]
+    final_action: eat_cookie
+    contexts: [break_time]
+    table: {"break_time=true": 0.7, "break_time=false": 0.4}
+    relevant: [isAt, isOpen, capacity, hasObject]
+  fill_cookie_box:
+    goal:
+      - [cookie_box, capacity, 1]
+    final_action: fill_box
+    contexts: [break_time]
+    table: {"break_time=true": 0.4, "break_time=false": 0.3}
+    relevant: [isAt, isOpen, capacity, hasObject]
+  read_book:
+    goal:
+      - [$human, isReading, book]
+    final_action: read
+    contexts: [break_time, time_to_leave]
+    table:
+      "break_time=true,time_to_leave=true": 0.3
+      "break_time=true,time_to_leave=false": 0.6
+      "break_time=false,time_to_leave=true": 0.1
+      "break_time=false,time_to_leave=false": 0.4
+    relevant: [isAt, hasObject]
+  take_keys:
+    goal:
+      - [keys, isAt, $human]
+    final_action: take
+    contexts: [time_to_leave]
+    table: {"time_to_leave=true": 0.9, "time_to_leave=false": 0.3}
+    relevant: [isAt, hasObject]
+  take_mug:
+    goal:
+      - [mug, isAt, $human]
+    final_action: take
+    contexts: [hot_day, break_time]
+    table:
+      "hot_day=true,break_time=true": 0.7
+      "hot_day=true,break_time=false": 0.5
+      "hot_day=false,break_time=true": 0.6
+      "hot_day=false,break_time=false": 0.3
+    relevant: [isAt, hasObject]
+
+methods:
+  - task: bring
+    parameters: {agent: agent, object: object, location: location}
+    preconditions:
+      - [$object, isAt, $from]
+    subtasks:
+      - [move, $agent, $from]
+      - [take, $agent, $object, $from]
+      - [move, $agent, $location]
+      - [place, $agent, $object, $location]
+
+goals:
+  bring:
+    task: bring
+    parameters: {object: object, location: location}
+    description: Bring an object to a location.
+
+body_distance: {close: 1.0, medium: 2.5, far: 5.0}
+hand_distance: {close: 0.15, medium: 0.5, far: 1.2}

@@ -1,0 +1,325 @@
+"""Load a scenario file with its world and domain, with errors that name file, line and field.
+
+A scenario (architecture section 5) names a domain file (``sim/domains/NAME.yaml`` or a path)
+and a world (``sim/worlds/NAME.yaml``, a path, or inline). :func:`load_scenario` parses the YAML
+keeping node line numbers, validates every part with the pydantic models of ``schemas/`` and
+checks the cross-file references (timeline targets, agents named by expectations) that no single
+model can check. Any problem raises :class:`ScenarioError` whose message reads
+``FILE:LINE: FIELD: what is wrong``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import re
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from schemas.domain import Domain
+from schemas.scenario import Scenario
+from schemas.world import World
+
+ROOT = Path(__file__).resolve().parent
+SCENARIOS_DIR = ROOT / "scenarios"
+WORLDS_DIR = ROOT / "worlds"
+DOMAINS_DIR = ROOT / "domains"
+
+SPECIAL_TARGETS = frozenset({"robot"})
+
+
+class ScenarioError(ValueError):
+    """A scenario, world or domain file is broken. ``str()`` names the file, line and field."""
+
+    def __init__(self, message: str, *, path: Path | str | None = None, line: int | None = None,
+                 field_path: str | None = None, problems: list[str] | None = None) -> None:
+        super().__init__(message)
+        self.path = Path(path) if path is not None else None
+        self.line = line
+        self.field = field_path
+        self.problems = problems or [message]
+
+
+@dataclass
+class LoadedScenario:
+    """A validated scenario with its resolved world and domain."""
+
+    scenario: Scenario
+    world: World
+    domain: Domain
+    path: Path
+    world_path: Path | None = None
+    domain_path: Path | None = None
+    lines: dict[tuple, int] = field(default_factory=dict, repr=False)
+
+    @property
+    def name(self) -> str:
+        return self.scenario.name
+
+    def entity_ids(self) -> set[str]:
+        """Every id a timeline or expectation may name: world entities and agents."""
+        agents = {self.scenario.agents.robot.id} | {h.id for h in self.scenario.agents.humans}
+        return set(self.world.ids()) | agents
+
+    def line_of(self, *loc) -> int | None:
+        """Line of the YAML node at ``loc`` (e.g. ``("timeline", 3, "target")``), or its nearest parent."""
+        loc = tuple(loc)
+        while loc:
+            if loc in self.lines:
+                return self.lines[loc]
+            loc = loc[:-1]
+        return self.lines.get((), None)
+
+
+# -- YAML with line numbers -------------------------------------------------------------------
+class _Loader(yaml.SafeLoader):
+    """YAML 1.2 booleans: only true/false. Keeps ``on:`` (a placement) and ``no`` / ``yes`` strings."""
+
+
+_Loader.yaml_implicit_resolvers = {
+    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
+    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
+
+
+def parse_yaml(text: str):
+    """Parse YAML text the way scenario files are read (YAML 1.2 booleans)."""
+    return yaml.load(text, Loader=_Loader)
+
+
+def _read_yaml(path: Path) -> tuple[Any, dict[tuple, int]]:
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ScenarioError(f"{path}: cannot read: {exc.strerror or exc}", path=path) from None
+    try:
+        node = yaml.compose(text, Loader=_Loader)
+        data = yaml.load(text, Loader=_Loader)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+        line = mark.line + 1 if mark is not None else None
+        problem = getattr(exc, "problem", None) or str(exc)
+        where = f"{path}:{line}" if line else str(path)
+        raise ScenarioError(f"{where}: invalid YAML: {problem}", path=path, line=line) from None
+    lines: dict[tuple, int] = {}
+    if node is not None:
+        _index(node, (), lines)
+    return data, lines
+
+
+def _index(node, loc: tuple, lines: dict[tuple, int]) -> None:
+    lines[loc] = node.start_mark.line + 1
+    if isinstance(node, yaml.MappingNode):
+        for k, v in node.value:
+            key = k.value
+            lines[loc + (key,)] = k.start_mark.line + 1
+            if isinstance(v, (yaml.MappingNode, yaml.SequenceNode)):
+                _index(v, loc + (key,), lines)
+                lines[loc + (key,)] = k.start_mark.line + 1
+    elif isinstance(node, yaml.SequenceNode):
+        for i, v in enumerate(node.value):
+            if isinstance(v, (yaml.MappingNode, yaml.SequenceNode)):
+                _index(v, loc + (i,), lines)
+            else:
+                lines[loc + (i,)] = v.start_mark.line + 1
+
+
+def _line_for(loc: tuple, lines: dict[tuple, int], base: tuple = ()) -> int | None:
+    """Line of the deepest YAML node along a pydantic error location (union tags are skipped)."""
+    best = lines.get(base)
+    cur = base
+    for part in loc:
+        nxt = cur + (part,)
+        if nxt in lines:
+            cur = nxt
+            best = lines[cur]
+    return best
+
+
+def _field_name(loc: tuple) -> str:
+    out = ""
+    for p in loc:
+        if isinstance(p, int):
+            out += f"[{p}]"
+        elif str(p)[:1].isupper() or "[" in str(p) or str(p) in ("str", "float", "int", "bool", "list", "dict"):
+            continue  # pydantic union member tag, not a field
+        else:
+            out += ("." if out else "") + str(p)
+    return out or "(top level)"
+
+
+def _validate(model: type[BaseModel], data: Any, path: Path, lines: dict[tuple, int], base: tuple = ()):
+    if not isinstance(data, dict):
+        raise ScenarioError(f"{path}:{lines.get(base, 1)}: expected a mapping of fields for {model.__name__}, "
+                            f"got {type(data).__name__}", path=path, line=lines.get(base, 1))
+    try:
+        return model.model_validate(data)
+    except ValidationError as exc:
+        problems = []
+        first_line = None
+        first_field = None
+        for err in exc.errors():
+            loc = tuple(err["loc"])
+            line = _line_for(loc, lines, base)
+            fname = _field_name(base + loc)
+            msg = err["msg"]
+            if err["type"] == "extra_forbidden":
+                msg = "unknown field (not allowed here)"
+            problems.append(f"{path}:{line}: {fname}: {msg}")
+            if first_line is None:
+                first_line, first_field = line, fname
+        text = problems[0] if len(problems) == 1 else f"{len(problems)} problems:\n  " + "\n  ".join(problems)
+        raise ScenarioError(text, path=path, line=first_line, field_path=first_field, problems=problems) from None
+
+
+# -- resolution -------------------------------------------------------------------------------
+def _resolve(ref: str, folder: Path, relative_to: Path, what: str) -> Path:
+    cands = []
+    p = Path(ref)
+    if p.suffix in (".yaml", ".yml"):
+        cands += [relative_to / p, p, folder / p.name]
+    else:
+        cands += [folder / f"{ref}.yaml", folder / f"{ref}.yml", relative_to / f"{ref}.yaml"]
+    for c in cands:
+        if c.is_file():
+            return c.resolve()
+    known = ", ".join(sorted(x.stem for x in folder.glob("*.yaml")))
+    raise FileNotFoundError(f"no {what} '{ref}' (looked in {folder}; known: {known or 'none'})")
+
+
+def scenario_path(name_or_path: str | Path) -> Path:
+    """The file of a scenario given by name (``sim/scenarios/NAME.yaml``) or by path."""
+    p = Path(name_or_path)
+    if p.is_file():
+        return p.resolve()
+    for c in (SCENARIOS_DIR / f"{name_or_path}.yaml", SCENARIOS_DIR / f"{name_or_path}.yml", SCENARIOS_DIR / p.name):
+        if c.is_file():
+            return c.resolve()
+    known = ", ".join(list_scenarios())
+    raise ScenarioError(f"{name_or_path}: no such scenario file or name (known: {known})", path=p)
+
+
+def list_scenarios() -> list[str]:
+    """Names of the scenarios shipped in ``sim/scenarios/``."""
+    return sorted(p.stem for p in SCENARIOS_DIR.glob("*.yaml"))
+
+
+def load_world(name_or_path: str | Path, relative_to: Path | None = None) -> tuple[World, Path]:
+    try:
+        path = _resolve(str(name_or_path), WORLDS_DIR, relative_to or WORLDS_DIR, "world")
+    except FileNotFoundError as exc:
+        raise ScenarioError(str(exc)) from None
+    data, lines = _read_yaml(path)
+    return _validate(World, data, path, lines), path
+
+
+def load_domain(name_or_path: str | Path, relative_to: Path | None = None) -> tuple[Domain, Path]:
+    try:
+        path = _resolve(str(name_or_path), DOMAINS_DIR, relative_to or DOMAINS_DIR, "domain")
+    except FileNotFoundError as exc:
+        raise ScenarioError(str(exc)) from None
+    data, lines = _read_yaml(path)
+    return _validate(Domain, data, path, lines), path
+
+
+def load_scenario(name_or_path: str | Path) -> LoadedScenario:
+    """Parse and validate a scenario and resolve its world and domain (see module docstring)."""
+    path = scenario_path(name_or_path)
+    data, lines = _read_yaml(path)
+    scenario: Scenario = _validate(Scenario, data, path, lines)
+    here = path.parent
+
+    def at(*loc) -> int:
+        cur = tuple(loc)
+        while cur and cur not in lines:
+            cur = cur[:-1]
+        return lines.get(cur, 1)
+
+    if isinstance(scenario.world, World):
+        world, world_path = scenario.world, None
+    else:
+        try:
+            world, world_path = load_world(scenario.world, here)
+        except ScenarioError as exc:
+            if exc.path is None:
+                raise ScenarioError(f"{path}:{at('world')}: world: {exc}", path=path, line=at("world"),
+                                    field_path="world") from None
+            raise
+    try:
+        domain, domain_path = load_domain(scenario.domain, here)
+    except ScenarioError as exc:
+        if exc.path is None:
+            raise ScenarioError(f"{path}:{at('domain')}: domain: {exc}", path=path, line=at("domain"),
+                                field_path="domain") from None
+        raise
+    loaded = LoadedScenario(scenario=scenario, world=world, domain=domain, path=path, world_path=world_path,
+                            domain_path=domain_path, lines=lines)
+    _check_references(loaded)
+    return loaded
+
+
+def _check_references(ls: LoadedScenario) -> None:
+    """Cross-file checks: every id a step or an expectation names exists."""
+    sc, path = ls.scenario, ls.path
+    ids = ls.entity_ids()
+    humans = {h.id for h in sc.agents.humans}
+    agents = humans | {sc.agents.robot.id}
+    problems: list[tuple[int, str, str]] = []
+
+    def bad(loc: tuple, fname: str, msg: str) -> None:
+        problems.append((ls.line_of(*loc) or 1, fname, msg))
+
+    for i, step in enumerate(sc.timeline):
+        for fld in ("target", "object"):
+            v = getattr(step, fld)
+            if v is None:
+                continue
+            base = v.split(".", 1)[0]
+            if base not in ids and v not in SPECIAL_TARGETS:
+                bad(("timeline", i, fld), f"timeline[{i}].{fld}", f"unknown entity '{v}' (world '{ls.world.name}' "
+                    f"has: {', '.join(sorted(ids))})")
+        if step.action is not None and step.action not in ls.domain.actions:
+            bad(("timeline", i, "action"), f"timeline[{i}].action",
+                f"unknown action '{step.action}' of domain '{ls.domain.name}' (known: {', '.join(sorted(ls.domain.actions))})")
+        if step.do in ("take", "place", "put_in", "open", "close", "reach", "leave", "come_back", "walk_to") \
+                and step.agent and step.agent not in humans:
+            bad(("timeline", i, "agent"), f"timeline[{i}].agent", f"'{step.do}' is a human step; '{step.agent}' is not a human "
+                "(the robot is driven by robot/commands)")
+        if step.do == "set_context":
+            for name in step.context or {}:
+                if name not in ls.domain.contexts and name not in sc.contexts:
+                    bad(("timeline", i, "context", name), f"timeline[{i}].context.{name}",
+                        f"unknown context '{name}' (domain '{ls.domain.name}' has: {', '.join(sorted(ls.domain.contexts)) or 'none'})")
+    for name in sc.contexts:
+        if name not in ls.domain.contexts:
+            bad(("contexts", name), f"contexts.{name}",
+                f"unknown context '{name}' (domain '{ls.domain.name}' has: {', '.join(sorted(ls.domain.contexts)) or 'none'})")
+    labels = {s.label for s in sc.timeline if s.do == "label"}
+    for j, exp in enumerate(sc.expect):
+        kind = exp.kind
+        body = getattr(exp, kind)
+        if isinstance(exp.at, str) and exp.at not in ("end", "start") and exp.at not in labels:
+            bad(("expect", j, "at"), f"expect[{j}].at", f"unknown label '{exp.at}' (timeline labels: {', '.join(sorted(labels)) or 'none'})")
+        if exp.after is not None and exp.after not in labels:
+            bad(("expect", j, "after"), f"expect[{j}].after", f"unknown label '{exp.after}' (timeline labels: {', '.join(sorted(labels)) or 'none'})")
+        if isinstance(body, dict):
+            for k in ("agent", "human", "by"):
+                v = body.get(k)
+                if isinstance(v, str) and v not in agents:
+                    bad(("expect", j, kind, k), f"expect[{j}].{kind}.{k}", f"unknown agent '{v}' (agents: {', '.join(sorted(agents))})")
+            for k in ("entity", "target"):
+                v = body.get(k)
+                if isinstance(v, str) and v not in ids:
+                    bad(("expect", j, kind, k), f"expect[{j}].{kind}.{k}", f"unknown entity '{v}'")
+            fact = body.get("fact")
+            if fact is not None and not (isinstance(fact, list) and len(fact) == 3):
+                bad(("expect", j, kind, "fact"), f"expect[{j}].{kind}.fact", "a fact is [subject, predicate, value]")
+    if problems:
+        msgs = [f"{path}:{line}: {fname}: {msg}" for line, fname, msg in problems]
+        text = msgs[0] if len(msgs) == 1 else f"{len(msgs)} problems:\n  " + "\n  ".join(msgs)
+        raise ScenarioError(text, path=path, line=problems[0][0], field_path=problems[0][1], problems=msgs)

@@ -1,0 +1,40 @@
+# The Sally and Anne test (thesis 3.1): Sally puts the ball in her basket and leaves; while she
+# is away Anne moves it into her box; Sally comes back. At t_question the robot should know
+# that Sally believes the ball is still in the basket (a divergent belief).
+name: sally_anne
+description: Sally hides the ball in her basket and leaves; Anne moves it to her box; Sally returns.
+domain: household
+world: sally_anne
+seed: 1
+rate_hz: 20
+duration: 45
+agents:
+  robot:
+    id: robot
+    start: {position: [3.0, 0.4], yaw: 1.5708}
+  humans:
+    - id: sally
+      start: {position: [1.8, 3.6], yaw: 0.0}
+    - id: anne
+      start: {position: [4.4, 3.8], yaw: 3.1416}
+timeline:
+  - {agent: sally, do: walk_to, target: table, action: move}
+  - {agent: sally, do: take, object: ball}
+  - {agent: sally, do: walk_to, target: basket_corner, action: move}
+  - {agent: sally, do: put_in, object: ball, target: basket}
+  - {do: label, label: sally_leaves, at: 9.0}
+  - {agent: sally, do: leave}
+  - {agent: anne, do: walk_to, target: basket_corner, at: 15.0, action: move}
+  - {agent: anne, do: take, object: ball}
+  - {agent: anne, do: walk_to, target: box_corner, action: move}
+  - {agent: anne, do: open, target: box}
+  - {agent: anne, do: put_in, object: ball, target: box}
+  - {agent: anne, do: close, target: box}
+  - {agent: anne, do: walk_to, target: table, action: move}
+  - {agent: sally, do: come_back, at: 34.0}
+  - {agent: sally, do: walk_to, target: table, action: move}
+  - {agent: sally, do: look_at, target: table}
+  - {do: label, label: t_question, at: 41.0}
+expect:
+  - within: 40.0
+    action_detected: {agent: anne, action: put_in, target: box, ground_truth: true}
