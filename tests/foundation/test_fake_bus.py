@@ -1,0 +1,88 @@
+"""The bus's edge validation and the lockstep gate, on the in-memory bus."""
+
+from __future__ import annotations
+
+from hri.bus import FakeBus, FakeNetwork, keyexpr_intersects
+from hri.service import TickGate
+from schemas import BeliefModel, Clock, Diagnostic, FactFrame, SyncAck
+
+
+def test_invalid_payloads_are_dropped_counted_and_reported():
+    net = FakeNetwork()
+    pub, sub = FakeBus("pub", network=net), FakeBus("sub", network=net)
+    got = []
+    sub.subscribe("beliefs/{agent}", lambda m, w: got.append((m.agent, w.params["agent"])))
+    pub.publish_raw("hri/beliefs/sally", b"{not json")
+    pub.publish_raw("hri/beliefs/sally", b'{"agent": "sally", "facts": []}')  # no header
+    pub.publish("beliefs/{agent}", BeliefModel(agent="sally", facts=[]), stamp=2.0, agent="sally")
+    assert got == [("sally", "sally")]
+    assert sub.stats.dropped["hri/beliefs/sally"] == 2
+    diags = [m for m in net.messages("diagnostics/{service}") if m.service == "sub"]
+    assert len(diags) == 2
+    assert "Invalid JSON" in diags[0].reason and "without header" in diags[1].reason
+    assert diags[1].counts["dropped"] == 2
+
+
+def test_publish_checks_model_and_ids():
+    bus = FakeBus("x")
+    import pytest
+
+    with pytest.raises(TypeError, match="carries BeliefModel"):
+        bus.publish("beliefs/{agent}", Diagnostic(service="x", reason="r"), agent="sally")
+    with pytest.raises(ValueError, match="valid id"):
+        bus.publish("beliefs/{agent}", BeliefModel(agent="a", facts=[]), agent="A B")
+
+
+def test_sequence_numbers_count_per_key():
+    net = FakeNetwork()
+    bus = FakeBus("x", network=net)
+    for agent in ("a", "a", "b"):
+        bus.publish("beliefs/{agent}", BeliefModel(agent=agent, facts=[]), agent=agent)
+    seqs = [(m.agent, m.header.seq) for m in net.messages("beliefs/{agent}")]
+    assert seqs == [("a", 0), ("a", 1), ("b", 0)]
+
+
+def test_keyexpr_matching():
+    assert keyexpr_intersects("hri/**", "hri/beliefs/sally")
+    assert keyexpr_intersects("hri/beliefs/*", "hri/beliefs/sally")
+    assert not keyexpr_intersects("hri/beliefs/*", "hri/beliefs/sally/divergences")
+    assert keyexpr_intersects("hri/beliefs/*/divergences", "hri/beliefs/sally/divergences")
+
+
+def test_tick_gate_waits_for_upstream_acks():
+    """belief_management must not close tick 3 before situation_assessment acked it."""
+    net = FakeNetwork()
+    sim, sa, bm = FakeBus("sim", network=net), FakeBus("situation_assessment", network=net), FakeBus("belief_management", network=net)
+    closed = []
+    TickGate(bm, "belief_management", lambda c: closed.append(c.tick))
+    parts = ["situation_assessment", "belief_management"]
+    sim.publish("clock", Clock(tick=3, time=0.15, dt=0.05, participants=parts), stamp=0.15)
+    assert closed == []
+    sa.publish("world/facts", FactFrame(tick=3, facts=[]), stamp=0.15)
+    assert closed == []
+    sa.publish("sync/ack/{service}", SyncAck(service="situation_assessment", tick=3), service="situation_assessment")
+    assert closed == [3]
+    acks = [m.tick for m in net.messages("sync/ack/{service}") if m.service == "belief_management"]
+    assert acks == [3]
+
+
+def test_tick_gate_without_upstream_participant_closes_on_clock():
+    net = FakeNetwork()
+    sim, bm = FakeBus("sim", network=net), FakeBus("belief_management", network=net)
+    closed = []
+    TickGate(bm, "belief_management", lambda c: closed.append(c.tick))
+    sim.publish("clock", Clock(tick=0, time=0.0, dt=0.05, participants=["belief_management"]))
+    sim.publish("clock", Clock(tick=0, time=0.0, dt=0.05, participants=["belief_management"]))  # duplicate
+    assert closed == [0]
+
+
+def test_realtime_clock_overtaking_closes_previous_tick():
+    net = FakeNetwork()
+    sim, bm = FakeBus("sim", network=net), FakeBus("belief_management", network=net)
+    closed = []
+    TickGate(bm, "belief_management", lambda c: closed.append(c.tick))
+    parts = ["situation_assessment", "belief_management"]
+    sim.publish("clock", Clock(tick=1, time=0.05, dt=0.05, mode="realtime", participants=parts))
+    sim.publish("clock", Clock(tick=2, time=0.10, dt=0.05, mode="realtime", participants=parts))
+    assert closed == [1]
+    assert net.messages("sync/ack/{service}") == []
