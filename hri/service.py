@@ -146,8 +146,8 @@ def run(service_cls: type[Service], settings, *, stop: threading.Event | None = 
     bus = ZenohBus(service_cls.name, settings)
     try:
         service.setup(bus)
-        TickGate(bus, service_cls.name, service.on_tick, ack=dataflow.BY_NAME.get(service_cls.name, None) is None
-                 or dataflow.spec(service_cls.name).barrier)
+        spec = dataflow.BY_NAME.get(service_cls.name)
+        TickGate(bus, service_cls.name, service.on_tick, ack=spec is None or spec.barrier)
         bus.announce()
         log.info("%s up (namespace %s)", service_cls.name, settings.namespace)
         while not stop.wait(0.2):
