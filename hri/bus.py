@@ -33,7 +33,7 @@ log = logging.getLogger("hri.bus")
 JSON = "application/json"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Delivery:
     """Where a message came from: the concrete key, its template and placeholder values."""
 
@@ -83,18 +83,18 @@ class Worker:
         self._thread = threading.Thread(target=self._run, name=f"bus-worker-{name}", daemon=True)
         self._thread.start()
 
-    def submit(self, fn: Callable[[], None]) -> None:
-        self._submitted += 1  # only Zenoh/caller threads write it; reads are approximate by design
-        self._q.put(fn)
+    def submit(self, fn: Callable[..., None], *args) -> None:
+        self._submitted += 1
+        self._q.put((fn, args))
 
     def _run(self) -> None:
         get = self._q.get
         while True:
-            fn = get()
-            if fn is self._STOP:
+            item = get()
+            if item is self._STOP:
                 return
             try:
-                fn()
+                item[0](*item[1])
             except Exception:  # a handler bug must not kill the worker
                 log.exception("handler failed")
             self._done += 1
@@ -134,6 +134,7 @@ class BaseBus:
         self.stamp = 0.0
         self._seq: Counter = Counter()
         self._seq_lock = threading.Lock()
+        self._routes: dict[str, tuple[type[Message], Delivery]] = {}
 
     # -- keys ---------------------------------------------------------------------------------
     def key(self, template: str, **params: str) -> str:
@@ -163,23 +164,27 @@ class BaseBus:
 
     def decode(self, key: str, payload: bytes) -> tuple[Message, Delivery] | None:
         """Validate a payload against its key's model; on failure drop, count and report."""
-        found = K.match(self.ns, key)
-        if found is None:
-            self._reject(key, "key is outside the key space")
-            return None
-        spec, params = found
+        route = self._routes.get(key)
+        if route is None:
+            found = K.match(self.ns, key)
+            if found is None:
+                self._reject(key, "key is outside the key space")
+                return None
+            spec, params = found
+            route = self._routes[key] = (spec.model, Delivery(key=key, template=spec.template, params=dict(params)))
+        model, where = route
         try:
-            msg = spec.model.model_validate_json(payload)
+            msg = model.model_validate_json(payload)
         except ValidationError as exc:
             first = exc.errors()[0]
-            where = ".".join(str(p) for p in first["loc"]) or "payload"
-            self._reject(key, f"invalid {spec.model.__name__}: {where}: {first['msg']} ({exc.error_count()} error(s))")
+            loc = ".".join(str(p) for p in first["loc"]) or "payload"
+            self._reject(key, f"invalid {model.__name__}: {loc}: {first['msg']} ({exc.error_count()} error(s))")
             return None
         if msg.header is None:
-            self._reject(key, f"{spec.model.__name__} without header")
+            self._reject(key, f"{model.__name__} without header")
             return None
-        self.stats.received[spec.template] += 1
-        return msg, Delivery(key=key, template=spec.template, params=dict(params))
+        self.stats.received[where.template] += 1
+        return msg, where
 
     def _reject(self, key: str, reason: str) -> None:
         self.stats.dropped[key] += 1
@@ -314,10 +319,10 @@ class ZenohBus(BaseBus):
                     self.stamp = msg.header.stamp
                 handler(msg, where)
 
+        submit = self.worker.submit
+
         def on_sample(sample) -> None:
-            key = str(sample.key_expr)
-            payload = sample.payload.to_bytes()
-            self.worker.submit(lambda: deliver(key, payload))
+            submit(deliver, str(sample.key_expr), sample.payload.to_bytes())
 
         sub = self.session.declare_subscriber(expr, on_sample)
         self._decls.append(sub)
@@ -329,7 +334,7 @@ class ZenohBus(BaseBus):
         def on_sample(sample) -> None:
             key, payload, t = str(sample.key_expr), sample.payload.to_bytes(), time.time()
             if in_worker:
-                self.worker.submit(lambda: handler(key, payload, t))
+                self.worker.submit(handler, key, payload, t)
             else:
                 handler(key, payload, t)
 
@@ -363,7 +368,7 @@ class ZenohBus(BaseBus):
             finally:
                 query.drop()
 
-        q = self.session.declare_queryable(full, lambda query: self.worker.submit(lambda: answer(query)))
+        q = self.session.declare_queryable(full, lambda query: self.worker.submit(answer, query))
         self._decls.append(q)
         return q
 
@@ -409,15 +414,15 @@ class ZenohBus(BaseBus):
         def on_sample(sample) -> None:
             name = str(sample.key_expr)[len(prefix):]
             alive = sample.kind == self._z.SampleKind.PUT
-            self.worker.submit(lambda: on_change(name, alive))
+            self.worker.submit(on_change, name, alive)
 
         sub = self.session.liveliness().declare_subscriber(f"{prefix}*", on_sample, history=True)
         self._decls.append(sub)
         return sub
 
-    def submit(self, fn: Callable[[], None]) -> None:
-        """Run ``fn`` on this bus's worker, in order with the message handlers."""
-        self.worker.submit(fn)
+    def submit(self, fn: Callable[..., None], *args) -> None:
+        """Run ``fn(*args)`` on this bus's worker, in order with the message handlers."""
+        self.worker.submit(fn, *args)
 
     def wait_idle(self, timeout: float = 5.0) -> bool:
         return self.worker.wait_idle(timeout)
@@ -504,8 +509,8 @@ class FakeBus(BaseBus):
     def alive_services(self, timeout: float = 0.0) -> set[str]:
         return {b.service for b in self.network.buses if b.alive}
 
-    def submit(self, fn: Callable[[], None]) -> None:
-        fn()
+    def submit(self, fn: Callable[..., None], *args) -> None:
+        fn(*args)
 
     def _receive(self, key: str, payload: bytes) -> None:
         for expr, handler, raw in list(self._subs):
