@@ -63,6 +63,10 @@ def cmd_service(args) -> int:
 
     s = settings_from(args, time_mode=args.time_mode)
     setup_logging(s.log_level)
+    if getattr(args, "output", None):
+        import os
+
+        os.environ["HRI_RECORD_OUTPUT"] = args.output
     spec = dataflow.spec(args.name)
     module = importlib.import_module(f"{spec.module}.adapter")
     return run(module.SERVICE, s)
