@@ -1,10 +1,133 @@
-"""Bus adapter of `belief_management`. Skeleton until its issue lands: wired, validated, acking ticks."""
+"""Bus adapter of `belief_management` (thesis 3.5) and of the Database (2.3).
 
-from services._skeleton import SkeletonService
+Inputs: the robot's world state (``world/facts``), and the executed actions: the simulator's
+timeline on ``actions/ground_truth`` (marked ground truth; used when the scenario sets
+``ground_truth_actions: true``) or inferred actions on ``actions/detected`` (otherwise). Each tick
+(``on_tick``) the tick's actions are applied, then perception, then the changes go to the SQLite
+Database and every model is published on ``beliefs/{agent}`` with its divergences from the
+robot's model on ``beliefs/{agent}/divergences``. ``db/**`` answers queries (see
+:mod:`.database`). On start the models are reloaded from the Database file and continue.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+
+from hri.bus import QueryError, QueryRequest
+from hri.service import Service
+from schemas.actions import DetectedAction
+from schemas.db import DbReply
+from schemas.facts import BeliefModel, Divergences, FactFrame
+from schemas.keys import ID
+from schemas.perception import Clock
+
+from .beliefs import BeliefManager
+from .database import FactDatabase, SelectorError, parse_selector
+
+log = logging.getLogger("hri.belief_management")
 
 
-class BeliefManagementService(SkeletonService):
+def db_path(settings, scenario_name: str):
+    safe = re.sub(r"[^a-zA-Z0-9_\-]", "_", scenario_name)
+    return settings.data_dir / f"beliefs-{safe}.sqlite"
+
+
+class BeliefManagementService(Service):
     name = "belief_management"
+
+    def setup(self, bus) -> None:
+        super().setup(bus)
+        from sim.loader import load_scenario
+
+        loaded = load_scenario(self.settings.scenario)
+        sc = loaded.scenario
+        self.ground_truth = sc.ground_truth_actions
+        self.humans = [h.id for h in sc.agents.humans]
+        self.core = BeliefManager(domain=loaded.domain, robot=sc.agents.robot.id,
+                                  entities=set(loaded.entity_ids()) | {r.id for r in loaded.world.rooms})
+        for h in sc.agents.humans:
+            self.core.add_agent(h.id, present=h.present)
+        self.db = FactDatabase(db_path(self.settings, sc.name))
+        models = self.db.load()
+        if models:
+            self.core.restore(models, self.db.presence())
+            log.info("continuing from %s (stamp %s)", self.db.path, self.db.last_stamp())
+        self.fresh = True
+        self.frame: FactFrame | None = None
+        self.pending: list[DetectedAction] = []
+        self.done_tick = -1
+        bus.subscribe("world/facts", self._on_facts)
+        bus.subscribe("actions/ground_truth", self._on_ground_truth)
+        bus.subscribe("actions/detected", self._on_detected)
+        bus.subscribe("perception/events", lambda msg, where: None)
+        bus.queryable("db/**", self.answer)
+
+    # -- inputs -----------------------------------------------------------------------------------
+    def _on_facts(self, frame: FactFrame, _) -> None:
+        self.frame = frame
+
+    def _on_ground_truth(self, action: DetectedAction, _) -> None:
+        if self.ground_truth:
+            self.pending.append(action)
+
+    def _on_detected(self, action: DetectedAction, _) -> None:
+        if not self.ground_truth:
+            self.pending.append(action)
+
+    # -- the tick -----------------------------------------------------------------------------------
+    def on_tick(self, clock: Clock) -> None:
+        t = clock.time
+        if self.fresh:
+            self.fresh = False
+            last = self.db.last_stamp()
+            if last is not None and t + 1e-6 < last:
+                log.info("stamp %.3f is before the Database's %.3f: a new run; starting from empty models", t, last)
+                self.db.reset()
+                self.core.models = {a: {} for a in self.core.models}
+                self.core.initialised = False
+        actions, self.pending = self.pending, []
+        for a in sorted(actions, key=lambda a: (a.ended if a.ended is not None else t, a.action_id)):
+            self.core.apply_action(a, self.frame, t)
+        frame = self.frame
+        if frame is not None and frame.tick != self.done_tick:
+            self.core.observe(frame, t, self.humans)
+            self.done_tick = frame.tick
+        self.db.apply(self.core.take_changes(), t, present=dict(self.core.present))
+        self.publish(t)
+
+    def publish(self, t: float) -> None:
+        for agent in sorted(self.core.models):
+            if not ID.match(agent):
+                continue
+            self.bus.publish("beliefs/{agent}", BeliefModel(agent=agent, facts=self.core.model(agent),
+                                                              present=self.core.present.get(agent, True)),
+                             stamp=t, agent=agent)
+            if agent != self.core.robot:
+                self.bus.publish("beliefs/{agent}/divergences",
+                                 Divergences(agent=agent, reference=self.core.robot, items=self.core.divergences(agent)),
+                                 stamp=t, agent=agent)
+
+    # -- the Database queryable ------------------------------------------------------------------------
+    def answer(self, req: QueryRequest) -> DbReply:
+        try:
+            q = parse_selector(req.key, req.parameters, self.settings.namespace)
+        except SelectorError as exc:
+            raise QueryError(str(exc)) from None
+        if q.kind == "agents":
+            return DbReply(query="agents", agents=self.db.agents())
+        known = self.db.agents()
+        if q.agent not in known:
+            raise QueryError(f"unknown agent '{q.agent}'; agents with a model: {', '.join(known) or 'none yet'}")
+        if q.kind == "model":
+            facts = self.db.current(q.agent) if q.at is None else self.db.at(q.agent, q.at)
+            return DbReply(query="model", agent=q.agent, at=q.at, facts=facts)
+        return DbReply(query="history", agent=q.agent, facts=self.db.history(q.agent, q.subject, q.predicate))
+
+    def terminate(self) -> None:
+        db = getattr(self, "db", None)
+        if db is not None:
+            db.close()
 
 
 SERVICE = BeliefManagementService

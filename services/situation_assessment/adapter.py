@@ -1,10 +1,67 @@
-"""Bus adapter of `situation_assessment`. Skeleton until its issue lands: wired, validated, acking ticks."""
+"""Bus adapter of `situation_assessment` (thesis 3.4, 12.3): perception/entities in, world/facts out.
 
-from services._skeleton import SkeletonService
+The scene (world, domain, agents' reach and field of view) comes from the scenario named by
+``settings.scenario``. Each tick, the latest EntityFrame is assessed by the pure core
+(:class:`~services.situation_assessment.assessment.SituationAssessment`) and the FactFrame is
+published in ``on_tick``, stamped with the frame's simulation time.
+"""
+
+from __future__ import annotations
+
+import logging
+
+from hri.service import Service
+from schemas.perception import Clock, EntityFrame
+
+from .assessment import AgentModel, SituationAssessment
+
+log = logging.getLogger("hri.situation_assessment")
 
 
-class SituationAssessmentService(SkeletonService):
+def agent_models(scenario) -> list[AgentModel]:
+    """Reach and field of view of each agent of a scenario."""
+    r = scenario.agents.robot
+    out = [AgentModel(id=r.id, kind="robot", reach=r.arm_reach, fov=r.fov, height=r.head_height)]
+    out += [AgentModel(id=h.id, kind="human", reach=h.reach, fov=h.fov, height=h.height) for h in scenario.agents.humans]
+    return out
+
+
+class SituationAssessmentService(Service):
     name = "situation_assessment"
+
+    def setup(self, bus) -> None:
+        super().setup(bus)
+        from sim.loader import load_scenario
+
+        loaded = load_scenario(self.settings.scenario)
+        self.core = SituationAssessment(loaded.world, loaded.domain, agent_models(loaded.scenario),
+                                        robot_id=loaded.scenario.agents.robot.id)
+        self.frame: EntityFrame | None = None
+        self.done_tick = -1
+        bus.subscribe("perception/entities", self._on_entities)
+        bus.subscribe("perception/events", lambda msg, where: None)
+
+    def _on_entities(self, frame: EntityFrame, _) -> None:
+        self.frame = frame
+
+    def on_tick(self, clock: Clock) -> None:
+        frame = self.frame
+        if frame is None or frame.tick == self.done_tick:
+            return
+        stamp = frame.header.stamp if frame.header else clock.time
+        try:
+            facts = self.core.assess(frame, stamp)
+        except Exception as exc:  # a frame the geometry cannot take must not stop the service
+            log.exception("frame %d could not be assessed", frame.tick)
+            self.bus.diagnose(f"perception frame {frame.tick} could not be assessed: {exc}", key="perception/entities")
+            return
+        self.done_tick = frame.tick
+        self.bus.publish("world/facts", facts, stamp=stamp)
+
+    def terminate(self) -> None:
+        core = getattr(self, "core", None)
+        if core is not None:
+            core.close()
 
 
 SERVICE = SituationAssessmentService

@@ -1,0 +1,268 @@
+"""Belief management (thesis 3.5): one belief model per agent, the robot's included.
+
+A model maps ``(subject, predicate)`` to a :class:`~schemas.facts.Fact`. Two things change it:
+
+* **Actions.** When an action is executed, its postconditions go into the model of the robot
+  and of every agent who perceives the action (the actor, agents listed as observers, or the
+  present agents who see the action's target). Others' models are left as they were.
+* **Perception.** Each tick the robot's model takes the facts of the robot's world state (a
+  partially observable fact the robot does not perceive keeps its value), and every present
+  human's model ``HB`` is updated against the robot's ``RB`` by the four rules of 3.5, for each
+  fact ``p`` in ``HB ∪ RB``:
+
+  1. ``p ∈ RB, p ∉ HB, obs(p), vis(p, H)`` → ``value(p, HB) = value(p, RB)``;
+  2. ``p ∉ RB, p ∈ HB, obs(p), vis(p, H)`` → remove ``p`` from ``HB``;
+  3. ``p ∈ RB, p ∈ HB``, values differ, ``obs(p), vis(p, H)`` → ``value(p, HB) = value(p, RB)``;
+  4. ``p ∈ RB, p ∈ HB``, values differ, ``!obs(p), !valid(p, H)`` → ``value(p, HB) = unknown``.
+
+``obs(p)``: H perceives the attribute of p's subject now (the observability class and rule of the
+attribute, computed by situation assessment into ``FactFrame.perceived_attributes``).
+``vis(p, H)``: H sees the entities linked by p (its subject, and its value when that is an entity).
+``valid(p, H)``: p does not contradict H's perception: ``MUG isOn TABLE`` is invalid for an agent
+who sees the table (the mug is not there, since he does not see it); ``BALL isIn BASKET`` is
+invalid only for an agent who sees inside the basket; a location fact about an entity that H
+believes hidden in a container whose inside H does not see stays valid.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+from hri import logic
+from schemas.actions import DetectedAction
+from schemas.domain import Domain
+from schemas.enums import Observability
+from schemas.facts import UNKNOWN, Divergence, Fact, FactFrame, Value
+
+from services.situation_assessment.perception import attribute, belief_predicates
+
+NONE = "none"
+LOCATION_PREDICATES = frozenset({"isAt", "isOn", "isNextTo"})
+
+Key = tuple[str, str]
+Model = dict[Key, Fact]
+
+
+@dataclass
+class Perception:
+    """What one agent perceives at one tick (from a FactFrame)."""
+
+    visible: frozenset[str]
+    attributes: dict[str, frozenset[str]]
+
+    def obs(self, subject: str, predicate: str) -> bool:
+        return predicate in self.attributes.get(subject, ())
+
+    def sees_inside(self, container: str) -> bool:
+        return container in self.visible and "contents" in self.attributes.get(container, ())
+
+    @classmethod
+    def of(cls, frame: FactFrame, agent: str) -> "Perception | None":
+        if agent not in frame.perceived:
+            return None
+        return cls(visible=frozenset(frame.perceived[agent]),
+                   attributes={e: frozenset(a) for e, a in frame.perceived_attributes.get(agent, {}).items()})
+
+
+@dataclass
+class BeliefManager:
+    """The belief models of every agent and the rules that maintain them (pure, no bus)."""
+
+    domain: Domain | None = None
+    robot: str = "robot"
+    entities: set[str] = field(default_factory=set)
+    models: dict[str, Model] = field(default_factory=dict)
+    present: dict[str, bool] = field(default_factory=dict)
+    changes: list[tuple[str, Key, Fact | None]] = field(default_factory=list)
+    initialised: bool = False
+
+    def __post_init__(self) -> None:
+        self.beliefs = frozenset(belief_predicates(self.domain))
+        self.models.setdefault(self.robot, {})
+        self.present.setdefault(self.robot, True)
+
+    # -- model edits (every edit is recorded for the Database) ---------------------------------
+    def add_agent(self, agent: str, present: bool = True) -> None:
+        self.models.setdefault(agent, {})
+        self.present.setdefault(agent, present)
+
+    def _observability(self, predicate: str) -> Observability:
+        return attribute(self.domain, predicate).observability
+
+    def set(self, agent: str, subject: str, predicate: str, value: Value, t: float, confidence: float = 1.0) -> bool:
+        model = self.models.setdefault(agent, {})
+        old = model.get((subject, predicate))
+        if old is not None and _same(old.value, value):
+            return False
+        f = Fact(subject=subject, predicate=predicate, value=value, model=agent,
+                 observability=self._observability(predicate), confidence=confidence, since=max(t, 0.0))
+        model[(subject, predicate)] = f
+        self.changes.append((agent, (subject, predicate), f))
+        return True
+
+    def remove(self, agent: str, key: Key) -> bool:
+        if self.models.get(agent, {}).pop(key, None) is None:
+            return False
+        self.changes.append((agent, key, None))
+        return True
+
+    def take_changes(self) -> list[tuple[str, Key, Fact | None]]:
+        out, self.changes = self.changes, []
+        return out
+
+    def is_belief(self, predicate: str) -> bool:
+        return ":" not in predicate and predicate in self.beliefs
+
+    def is_entity(self, value: Value) -> bool:
+        return isinstance(value, str) and value not in (NONE, UNKNOWN) and value in self.entities
+
+    # -- actions --------------------------------------------------------------------------------
+    def postconditions(self, action: DetectedAction) -> list[tuple[str, str, Value]]:
+        """The action's grounded postconditions, or those of the domain action when none are given."""
+        if action.postconditions:
+            return [(p.subject, p.predicate, p.value) for p in action.postconditions]
+        if self.domain is None or action.action not in self.domain.actions:
+            return []
+        binding = {f"${k}": v for k, v in action.parameters.items()}
+        binding.setdefault("$agent", action.agent)
+        try:
+            return [tuple(p) for p in logic.postconditions(self.domain.actions[action.action], binding)]
+        except KeyError:
+            return []
+
+    def observers(self, action: DetectedAction, frame: FactFrame | None) -> set[str]:
+        """Who perceives an action: the robot, the actor, the listed observers, and every present
+        agent who sees the action's target (3.5)."""
+        who = {self.robot, action.agent} | set(action.observers)
+        if frame is not None and action.target and not action.observers:
+            for agent, seen in frame.perceived.items():
+                if action.target in seen:
+                    who.add(agent)
+        return {a for a in who if a == self.robot or self.present.get(a, True) or a == action.agent}
+
+    def apply_action(self, action: DetectedAction, frame: FactFrame | None, t: float) -> set[str]:
+        """Add the action's postconditions to the models of the agents who perceive it."""
+        who = self.observers(action, frame)
+        posts = self.postconditions(action)
+        for agent in sorted(who):
+            self.add_agent(agent)
+            for s, p, v in posts:
+                self.set(agent, s, p, v, t, confidence=action.confidence)
+        return who
+
+    # -- perception -------------------------------------------------------------------------------
+    def observe(self, frame: FactFrame, t: float, humans: Iterable[str] = ()) -> None:
+        """One tick of perception: the robot's model, then every present human's by 3.5."""
+        for a in list(frame.perceived) + list(humans):
+            if a != self.robot:
+                self.add_agent(a, present=a in frame.perceived)
+        for a in self.models:
+            if a != self.robot:
+                self.present[a] = a in frame.perceived
+        self._update_robot(frame, t)
+        rb = self.models[self.robot]
+        for agent in sorted(self.models):
+            if agent == self.robot or not self.present.get(agent):
+                continue
+            perc = Perception.of(frame, agent)
+            if perc is not None:
+                self.update_human(agent, rb, perc, t)
+        self.initialised = True
+
+    def _update_robot(self, frame: FactFrame, t: float) -> None:
+        perc = Perception.of(frame, self.robot)
+        model = self.models[self.robot]
+        seen: set[Key] = set()
+        sensed_predicates: set[str] = set()
+        for f in frame.facts:
+            if not self.is_belief(f.predicate):
+                continue
+            sensed_predicates.add(f.predicate)
+            key = (f.subject, f.predicate)
+            seen.add(key)
+            hidden = (f.observability is Observability.PARTIALLY and perc is not None
+                      and not perc.obs(f.subject, f.predicate))
+            if hidden and key in model and self.initialised:
+                continue
+            self.set(self.robot, f.subject, f.predicate, f.value, t, f.confidence)
+        for key in [k for k in model if k not in seen and k[1] in sensed_predicates]:
+            if perc is None or perc.obs(*key):
+                self.remove(self.robot, key)
+
+    def update_human(self, agent: str, rb: Model, perc: Perception, t: float) -> None:
+        """The four rules of 3.5 for every belief fact in ``HB ∪ RB``."""
+        hb = self.models[agent]
+        for key in list(set(hb) | set(rb)):
+            if not self.is_belief(key[1]):
+                continue
+            r, h = rb.get(key), hb.get(key)
+            obs = perc.obs(*key)
+            if r is not None and h is None:
+                if obs and self.vis(r, perc):
+                    self.set(agent, key[0], key[1], r.value, t)
+            elif r is None and h is not None:
+                if obs and self.vis(h, perc):
+                    self.remove(agent, key)
+            elif r is not None and h is not None and not _same(r.value, h.value):
+                if obs and self.vis(r, perc):
+                    self.set(agent, key[0], key[1], r.value, t)
+                elif not obs and not self.valid(h, hb, perc):
+                    self.set(agent, key[0], key[1], UNKNOWN, t)
+
+    def vis(self, fact: Fact, perc: Perception) -> bool:
+        """The agent sees the entities the fact links: its subject, and its value if an entity."""
+        if fact.subject not in perc.visible:
+            return False
+        return not self.is_entity(fact.value) or fact.value in perc.visible
+
+    def valid(self, fact: Fact, hb: Model, perc: Perception) -> bool:
+        """Whether ``fact`` (of the agent's model) does not contradict the agent's perception."""
+        s, p, v = fact.triple
+        if not self.is_entity(v):
+            return True
+        if p == "isIn":
+            return not perc.sees_inside(v)  # type: ignore[arg-type]
+        if p in LOCATION_PREDICATES:
+            c = hb.get((s, "isIn"))
+            if c is not None and self.is_entity(c.value) and c.value != v and not perc.sees_inside(c.value):
+                return True  # believed hidden in a container whose inside the agent does not see
+            return v not in perc.visible
+        return True
+
+    # -- outputs --------------------------------------------------------------------------------
+    def model(self, agent: str) -> list[Fact]:
+        return sorted(self.models.get(agent, {}).values(), key=lambda f: f.key)
+
+    def divergences(self, agent: str, reference: str | None = None) -> list[Divergence]:
+        """Belief facts where ``agent``'s model differs from the reference (robot's) model."""
+        ref = self.models.get(reference or self.robot, {})
+        mine = self.models.get(agent, {})
+        out = []
+        for key in sorted(set(ref) | set(mine)):
+            if not self.is_belief(key[1]):
+                continue
+            a, r = mine.get(key), ref.get(key)
+            av, rv = (a.value if a else None), (r.value if r else None)
+            if a is None or r is None or not _same(av, rv):
+                out.append(Divergence(subject=key[0], predicate=key[1], agent_value=av, reference_value=rv))
+        return out
+
+    def restore(self, models: dict[str, Model], present: dict[str, bool]) -> None:
+        """Continue from models loaded from the Database after a restart."""
+        for agent, model in models.items():
+            self.models[agent] = dict(model)
+        for agent, here in present.items():
+            self.present[agent] = here
+        if any(self.models.values()):
+            self.initialised = True
+
+
+def _norm(v: Value | None) -> Value | None:
+    return v if v is None or isinstance(v, (bool, str)) else float(v)
+
+
+def _same(a: Value | None, b: Value | None) -> bool:
+    """Equal values of the same kind (``True`` is not ``1.0``; ``1`` is ``1.0``)."""
+    a, b = _norm(a), _norm(b)
+    return a == b and type(a) is type(b)

@@ -1,0 +1,214 @@
+"""The Database of the supervision system (thesis 2.3): every fact of every belief model, with the
+interval during which it held, in a SQLite file.
+
+One row per ``(model, subject, predicate, value, since, until)``; ``until`` is NULL while the
+fact holds. A change of value closes the open row at the change's stamp and opens a new one, so
+the file answers the current model of an agent, its model at a past time, and the history of
+one fact. WAL mode: readers never block the writer, and a killed process loses at most the
+transaction of the tick it was in.
+
+Selector grammar of the queryable ``{ns}/db/**`` (:func:`parse_selector`):
+
+* ``db/agents`` — the agents that have a model;
+* ``db/model/{agent}`` — the agent's current model; ``db/model/{agent}?at=T`` — its model at
+  simulation time ``T`` (facts with ``since <= T`` and ``until`` NULL or ``> T``);
+* ``db/history/{agent}/{subject}/{predicate}`` — every value the fact took, oldest first.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sqlite3
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+from schemas.enums import Observability
+from schemas.facts import Fact
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS facts (
+    id INTEGER PRIMARY KEY,
+    model TEXT NOT NULL,
+    subject TEXT NOT NULL,
+    predicate TEXT NOT NULL,
+    value TEXT NOT NULL,
+    observability TEXT NOT NULL,
+    confidence REAL NOT NULL,
+    since REAL NOT NULL,
+    until REAL
+);
+CREATE INDEX IF NOT EXISTS facts_open ON facts (model, until);
+CREATE INDEX IF NOT EXISTS facts_key ON facts (model, subject, predicate, since);
+CREATE TABLE IF NOT EXISTS agents (agent TEXT PRIMARY KEY, present INTEGER NOT NULL DEFAULT 1);
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+"""
+
+Change = tuple[str, tuple[str, str], Fact | None]
+"""``(agent, (subject, predicate), new fact or None when the fact was removed)``."""
+
+
+class SelectorError(ValueError):
+    """A query the Database cannot answer; the message says what is wrong."""
+
+
+@dataclass(frozen=True)
+class Query:
+    kind: str
+    agent: str | None = None
+    at: float | None = None
+    subject: str | None = None
+    predicate: str | None = None
+
+
+def parse_selector(key: str, parameters: dict[str, str], ns: str = "hri") -> Query:
+    """Parse a ``db/...`` key (with or without the namespace) and its parameters into a :class:`Query`."""
+    rel = key
+    if rel.startswith(ns + "/"):
+        rel = rel[len(ns) + 1:]
+    parts = rel.split("/")
+    if not parts or parts[0] != "db":
+        raise SelectorError(f"'{key}' is not a db selector (expected db/agents, db/model/AGENT or "
+                            "db/history/AGENT/SUBJECT/PREDICATE)")
+    if any(p in ("*", "**", "") or "*" in p for p in parts):
+        raise SelectorError(f"'{key}': wildcards and empty segments are not answered; name one agent, "
+                            "e.g. db/model/robot")
+    unknown = set(parameters) - ({"at"} if len(parts) > 1 and parts[1] == "model" else set())
+    if unknown:
+        raise SelectorError(f"'{key}': unknown parameter(s) {', '.join(sorted(unknown))}"
+                            + ("; only db/model/AGENT takes ?at=TIME" if unknown else ""))
+    if parts[1:] == ["agents"]:
+        return Query("agents")
+    if len(parts) >= 2 and parts[1] == "model":
+        if len(parts) != 3:
+            raise SelectorError(f"'{key}': expected db/model/AGENT[?at=TIME]")
+        at = None
+        if "at" in parameters:
+            try:
+                at = float(parameters["at"])
+            except ValueError:
+                raise SelectorError(f"'{key}': at={parameters['at']!r} is not a time in seconds") from None
+            if not math.isfinite(at) or at < 0:
+                raise SelectorError(f"'{key}': at={parameters['at']!r} must be a finite time >= 0")
+        return Query("model", agent=parts[2], at=at)
+    if len(parts) >= 2 and parts[1] == "history":
+        if len(parts) != 5:
+            raise SelectorError(f"'{key}': expected db/history/AGENT/SUBJECT/PREDICATE")
+        return Query("history", agent=parts[2], subject=parts[3], predicate=parts[4])
+    raise SelectorError(f"'{key}': unknown query '{parts[1] if len(parts) > 1 else ''}' "
+                        "(expected agents, model or history)")
+
+
+def _encode(v) -> str:
+    return json.dumps(v)
+
+
+def _row_fact(row) -> Fact:
+    model, subject, predicate, value, obs, conf, since, until = row
+    return Fact(subject=subject, predicate=predicate, value=json.loads(value), model=model,
+                observability=Observability(obs), confidence=conf, since=since, until=until)
+
+
+class FactDatabase:
+    """The SQLite fact store. A context manager; one writer (the belief-management worker)."""
+
+    COLUMNS = "model, subject, predicate, value, observability, confidence, since, until"
+
+    def __init__(self, path: Path | str) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            self.conn = sqlite3.connect(str(self.path), check_same_thread=False, isolation_level=None)
+            self.conn.execute("PRAGMA journal_mode=WAL")
+            self.conn.execute("PRAGMA synchronous=NORMAL")
+            self.conn.executescript(SCHEMA)
+        except sqlite3.DatabaseError as exc:
+            raise SelectorError(f"fact database {self.path} is not usable: {exc}") from exc
+
+    def close(self) -> None:
+        self.conn.close()
+
+    def __enter__(self) -> "FactDatabase":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    # -- writing ------------------------------------------------------------------------------
+    def apply(self, changes: Iterable[Change], t: float, present: dict[str, bool] | None = None,
+              meta: dict[str, str] | None = None) -> int:
+        """Record one tick's changes at stamp ``t`` in a single transaction; returns rows written."""
+        changes = list(changes)
+        n = 0
+        c = self.conn
+        c.execute("BEGIN")
+        try:
+            for agent, (s, p), fact in changes:
+                c.execute("UPDATE facts SET until=? WHERE model=? AND subject=? AND predicate=? AND until IS NULL",
+                          (t, agent, s, p))
+                if fact is not None:
+                    c.execute(f"INSERT INTO facts ({self.COLUMNS}) VALUES (?,?,?,?,?,?,?,NULL)",
+                              (agent, s, p, _encode(fact.value), fact.observability.value, fact.confidence,
+                               fact.since))
+                n += 1
+            for agent, here in (present or {}).items():
+                c.execute("INSERT INTO agents(agent, present) VALUES (?,?) ON CONFLICT(agent) DO UPDATE SET present=?",
+                          (agent, int(here), int(here)))
+            for k, v in {"stamp": str(t), **(meta or {})}.items():
+                c.execute("INSERT INTO meta(key, value) VALUES (?,?) ON CONFLICT(key) DO UPDATE SET value=?", (k, v, v))
+            c.execute("COMMIT")
+        except Exception:
+            c.execute("ROLLBACK")
+            raise
+        return n
+
+    def reset(self) -> None:
+        """Forget everything (a new run started in the same data directory)."""
+        self.conn.executescript("DELETE FROM facts; DELETE FROM agents; DELETE FROM meta;")
+
+    # -- reading ------------------------------------------------------------------------------
+    def meta(self, key: str) -> str | None:
+        row = self.conn.execute("SELECT value FROM meta WHERE key=?", (key,)).fetchone()
+        return row[0] if row else None
+
+    def last_stamp(self) -> float | None:
+        v = self.meta("stamp")
+        return float(v) if v is not None else None
+
+    def agents(self) -> list[str]:
+        rows = self.conn.execute("SELECT agent FROM agents UNION SELECT DISTINCT model FROM facts").fetchall()
+        return sorted({r[0] for r in rows})
+
+    def presence(self) -> dict[str, bool]:
+        return {a: bool(p) for a, p in self.conn.execute("SELECT agent, present FROM agents")}
+
+    def current(self, agent: str) -> list[Fact]:
+        rows = self.conn.execute(
+            f"SELECT {self.COLUMNS} FROM facts WHERE model=? AND until IS NULL ORDER BY subject, predicate", (agent,))
+        return [_row_fact(r) for r in rows]
+
+    def at(self, agent: str, t: float) -> list[Fact]:
+        rows = self.conn.execute(
+            f"SELECT {self.COLUMNS} FROM facts WHERE model=? AND since<=? AND (until IS NULL OR until>?) "
+            "ORDER BY subject, predicate, since", (agent, t, t))
+        latest: dict[tuple[str, str], Fact] = {}
+        for r in rows:
+            f = _row_fact(r)
+            latest[f.key] = f
+        return list(latest.values())
+
+    def history(self, agent: str, subject: str, predicate: str) -> list[Fact]:
+        rows = self.conn.execute(
+            f"SELECT {self.COLUMNS} FROM facts WHERE model=? AND subject=? AND predicate=? ORDER BY since, id",
+            (agent, subject, predicate))
+        return [_row_fact(r) for r in rows]
+
+    def load(self) -> dict[str, dict[tuple[str, str], Fact]]:
+        """Every agent's current model, to continue after a restart."""
+        models: dict[str, dict[tuple[str, str], Fact]] = {a: {} for a in self.agents()}
+        rows = self.conn.execute(f"SELECT {self.COLUMNS} FROM facts WHERE until IS NULL")
+        for r in rows:
+            f = _row_fact(r)
+            models.setdefault(f.model, {})[f.key] = f
+        return models

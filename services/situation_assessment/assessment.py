@@ -1,0 +1,628 @@
+"""Situation assessment: entity poses in, symbolic facts of the robot's model out (thesis 3.4, 12.3).
+
+:class:`SituationAssessment` turns each :class:`~schemas.perception.EntityFrame` into a
+:class:`~schemas.facts.FactFrame`. Facts are ``(subject, predicate, value)``:
+
+* single-valued thesis facts: ``isOn``, ``isIn``, ``isAt``, ``isInRoom``, ``isNextTo`` (nearest
+  neighbour on the same surface), ``hasObject``, ``isMoving``, ``isMovingToward`` and
+  ``isOrientedToward`` (best match), ``pose``; ``"none"`` when the relation holds for nothing;
+* pairwise facts, whose predicate names the related entity after a colon and which are emitted
+  only while true: ``cup isVisibleBy:greg true``, ``cup isReachableBy:robot true``,
+  ``greg isMovingToward:table true``, ``greg isOrientedToward:robot true``, ``greg isIn:screen_area
+  true``, ``greg isLookingAt:screen true``, ``table isNextTo:...``;
+* distance classes of each human to each target, always emitted: ``greg distance:table close`` (body)
+  and ``greg handDistance:glass medium`` (right hand), thresholds from the domain;
+* the non-geometric attributes the simulator perceives (``isOpen``, ``capacity``, ...).
+
+Visibility is the field of view from the head pose plus occlusion by ray casting against the
+pybullet model (:mod:`.geometry`): five rays per target, visible when at least
+``min_visible_fraction`` of them reach it. Reachability is arm reach from the shoulder to the
+target's nearest point plus an unobstructed straight path (two rays) from the shoulder; this
+replaces the inverse kinematics of the thesis (documented in ``docs/observer.md``). Agents outside
+every room have left the scene and perceive nothing.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from schemas.domain import Domain, DistanceThresholds
+from schemas.enums import DistanceClass, EntityKind, Observability
+from schemas.facts import Fact, FactFrame, Value
+from schemas.perception import EntityFrame, EntityState
+from schemas.world import World
+
+from .areas import PlacedArea, angle_between, point_in_polygon
+from .geometry import Body, GeometryScene, Vec, forward_of, yaw_of
+from .motion import MotionParams, MotionTracker
+from .perception import CONTAINER_ATTRS, attribute, base_predicate, belief_predicates, perceivable
+
+NONE = "none"
+HAND_PARTS = ("right_hand", "hand", "gripper", "left_hand")
+
+
+@dataclass(frozen=True)
+class AgentModel:
+    """What situation assessment needs of an agent: its reach and field of view."""
+
+    id: str
+    kind: str = "human"
+    reach: float = 0.75
+    fov: float = 2.1
+    height: float = 1.75
+    vertical_fov: float = 2.0
+
+
+@dataclass(frozen=True)
+class Params:
+    min_visible_fraction: float = 0.4
+    view_range: float = 12.0
+    next_to: float = 0.45
+    oriented_angle: float = 0.35
+    on_tolerance: float = 0.05
+    touch_distance: float = 0.08
+    handover_extension: float = 0.4
+    motion: MotionParams = field(default_factory=MotionParams)
+
+
+@dataclass
+class AgentState:
+    """An agent at one tick, from its body parts."""
+
+    model: AgentModel
+    body: Vec
+    yaw: float
+    eye: Vec
+    gaze: Vec
+    hand: Vec | None
+    present: bool
+    room: str | None
+
+
+def _pos(e: EntityState) -> Vec:
+    p = e.pose.position
+    return (p.x, p.y, p.z)
+
+
+def _quat(e: EntityState) -> tuple[float, float, float, float]:
+    q = e.pose.orientation
+    return (q.x, q.y, q.z, q.w)
+
+
+def distance_class(d: float, th: DistanceThresholds) -> DistanceClass:
+    if d <= th.close:
+        return DistanceClass.CLOSE
+    if d <= th.medium:
+        return DistanceClass.MEDIUM
+    if d <= th.far:
+        return DistanceClass.FAR
+    return DistanceClass.OUT_OF_RANGE
+
+
+class SituationAssessment:
+    """The geometric-reasoning core. Pure: no bus; one call of :meth:`assess` per perception frame."""
+
+    def __init__(self, world: World, domain: Domain | None = None, agents: list[AgentModel] | None = None,
+                 params: Params | None = None, robot_id: str = "robot") -> None:
+        self.world = world
+        self.domain = domain or Domain(name="default")
+        self.params = params or Params()
+        self.robot_id = robot_id
+        self.agents: dict[str, AgentModel] = {a.id: a for a in (agents or [])}
+        self.scene = GeometryScene(world)
+        self.locations = {loc.id: loc for loc in world.locations}
+        self.location_of_furniture = {loc.furniture: loc.id for loc in world.locations if loc.furniture}
+        self.rooms = [(r.id, [tuple(p) for p in r.polygon]) for r in world.rooms]
+        self.trackers: dict[str, MotionTracker] = {}
+        self.beliefs = frozenset(belief_predicates(self.domain))
+        self._since: dict[tuple[str, str], Fact] = {}
+        self._held: dict[str, str] = {}
+        self._see_inside: dict[str, set[str]] = {}
+        self._observability = {a: attr.observability for a, attr in self.domain.attributes.items()}
+        for a in self.agents.values():
+            self.scene.add_agent(a.id, a.kind, a.height)
+
+    def close(self) -> None:
+        self.scene.close()
+
+    # -- helpers ------------------------------------------------------------------------------
+    def room_of(self, p: Vec) -> str | None:
+        for rid, poly in self.rooms:
+            if point_in_polygon((p[0], p[1]), poly):
+                return rid
+        return None
+
+    def _agent_model(self, entity: EntityState) -> AgentModel:
+        if entity.id not in self.agents:
+            kind = "robot" if entity.kind is EntityKind.ROBOT else "human"
+            model = AgentModel(id=entity.id, kind=kind, reach=0.85 if kind == "robot" else 0.75,
+                               fov=2.0 if kind == "robot" else 2.1, height=1.35 if kind == "robot" else 1.75)
+            self.agents[entity.id] = model
+            self.scene.add_agent(model.id, model.kind, model.height)
+        return self.agents[entity.id]
+
+    def _update_scene(self, frame: EntityFrame) -> tuple[dict[str, AgentState], dict[str, EntityState]]:
+        parts: dict[str, dict[str, EntityState]] = {}
+        agent_entities: dict[str, EntityState] = {}
+        things: dict[str, EntityState] = {}
+        for e in frame.entities:
+            if e.kind is EntityKind.BODY_PART:
+                if e.parent:
+                    parts.setdefault(e.parent, {})[e.part or e.id.rsplit(".", 1)[-1]] = e
+            elif e.kind in (EntityKind.HUMAN, EntityKind.ROBOT):
+                agent_entities[e.id] = e
+            elif e.kind in (EntityKind.OBJECT, EntityKind.FURNITURE):
+                things[e.id] = e
+        for agent_id in parts:
+            if agent_id not in agent_entities:
+                kind = EntityKind.ROBOT if agent_id == self.robot_id else EntityKind.HUMAN
+                src = parts[agent_id].get("body") or next(iter(parts[agent_id].values()))
+                agent_entities[agent_id] = EntityState(id=agent_id, kind=kind, pose=src.pose)
+        self._held = {}
+        for tid, e in things.items():
+            if tid not in self.scene.bodies:
+                self.scene.add_generic(tid, e.kind.value, _pos(e))
+            self.scene.move(tid, _pos(e), yaw_of(_quat(e)))
+            if "isOpen" in e.attributes and isinstance(e.attributes["isOpen"], bool):
+                b = self.scene.bodies[tid]
+                if b.is_open != e.attributes["isOpen"]:
+                    self.scene.set_open(tid, e.attributes["isOpen"])
+            if e.held_by:
+                self._held[tid] = e.held_by
+        agents: dict[str, AgentState] = {}
+        for aid, e in agent_entities.items():
+            model = self._agent_model(e)
+            p = parts.get(aid, {})
+            body_e = p.get("body", e)
+            body = _pos(body_e)
+            yaw = yaw_of(_quat(body_e))
+            head_e = p.get("head")
+            if head_e is not None:
+                eye, gaze = _pos(head_e), forward_of(_quat(head_e))
+            else:
+                eye, gaze = (body[0], body[1], model.height - 0.1), forward_of(_quat(body_e))
+            hand_e = next((p[h] for h in HAND_PARTS if h in p), None)
+            room = self.room_of(body)
+            present = e.attributes.get("present", True) is not False and (not self.rooms or room is not None)
+            torso = self.scene.bodies[aid]
+            self.scene.move(aid, (body[0], body[1], torso.half[2] if present else -50.0), yaw)
+            agents[aid] = AgentState(model=model, body=body, yaw=yaw, eye=eye, gaze=gaze,
+                                     hand=_pos(hand_e) if hand_e else None, present=present, room=room)
+        return agents, things
+
+    # -- the tick -----------------------------------------------------------------------------
+    def assess(self, frame: EntityFrame, stamp: float | None = None) -> FactFrame:
+        """Facts and per-agent perception of one frame (stamp: the frame's simulation time)."""
+        t = stamp if stamp is not None else (frame.header.stamp if frame.header else 0.0)
+        agents, things = self._update_scene(frame)
+        raw: dict[tuple[str, str], Value] = {}
+        objects = [b for b in self.scene.bodies.values() if b.kind in ("object", "furniture")]
+        self._placement_facts(objects, agents, raw)
+        self._agent_facts(agents, objects, t, raw)
+        visible = self._visibility(agents, objects)
+        reachable = self._reachability(agents, objects)
+        for aid, seen in visible.items():
+            for eid in seen:
+                if eid != aid and eid not in self.locations and not eid.startswith("room:"):
+                    raw[(eid, f"isVisibleBy:{aid}")] = True
+        for aid, ents in reachable.items():
+            for eid in ents:
+                raw[(eid, f"isReachableBy:{aid}")] = True
+        self._distance_facts(agents, objects, raw)
+        self._area_facts(agents, raw)
+        for tid, e in things.items():
+            for k, v in e.attributes.items():
+                if k != "present":
+                    raw[(tid, k)] = v
+        self._see_inside = self._inside_views(agents, visible)
+        perceived, perceived_attrs = self._perception(agents, visible, raw)
+        return FactFrame(tick=frame.tick, facts=self._facts(raw, t), perceived=perceived,
+                         perceived_attributes=perceived_attrs)
+
+    def _facts(self, raw: dict[tuple[str, str], Value], t: float) -> list[Fact]:
+        out: list[Fact] = []
+        new_since: dict[tuple[str, str], Fact] = {}
+        for (s, p), v in raw.items():
+            old = self._since.get((s, p))
+            if old is not None and old.value == v and type(old.value) is type(v):
+                f = old
+            else:
+                obs = self._observability.get(base_predicate(p), Observability.FULLY)
+                f = Fact(subject=s, predicate=p, value=v, model="robot", observability=obs, since=max(t, 0.0))
+            new_since[(s, p)] = f
+            out.append(f)
+        self._since = new_since
+        return out
+
+    # -- placement: isOn, isIn, isAt, isNextTo, hasObject ----------------------------------------
+    def _container_of(self, b: Body, containers: list[Body]) -> Body | None:
+        best = None
+        for c in containers:
+            if c.id == b.id or c.half[0] * c.half[1] <= b.half[0] * b.half[1] * 0.5:
+                continue
+            if c.inside(b.position, wall=0.0) and b.bottom >= c.bottom - 0.02 and b.position[2] <= c.top:
+                if best is None or c.half[0] * c.half[1] < best.half[0] * best.half[1]:
+                    best = c
+        return best
+
+    def _support_of(self, b: Body, surfaces: list[Body]) -> Body | None:
+        tol = self.params.on_tolerance
+        best = None
+        for s in surfaces:
+            if s.id == b.id:
+                continue
+            if s.top - tol <= b.bottom <= s.top + tol and s.contains_xy(b.position, margin=0.02):
+                if best is None or abs(b.bottom - s.top) < abs(b.bottom - best.top):
+                    best = s
+        return best
+
+    def _location_at(self, p: Vec) -> str:
+        best, bd = NONE, math.inf
+        for loc in self.locations.values():
+            d = math.hypot(p[0] - loc.position[0], p[1] - loc.position[1])
+            if d <= loc.radius and d < bd:
+                best, bd = loc.id, d
+        return best
+
+    def _placement_facts(self, objects: list[Body], agents: dict[str, AgentState],
+                         raw: dict[tuple[str, str], Value]) -> None:
+        containers = [b for b in objects if b.container]
+        surfaces = [b for b in objects if b.surface]
+        on: dict[str, str] = {}
+        inside: dict[str, str] = {}
+        for b in objects:
+            if b.kind != "object":
+                continue
+            holder = self._held.get(b.id)
+            if holder:
+                raw[(b.id, "isOn")] = NONE
+                raw[(b.id, "isIn")] = NONE
+                continue
+            c = self._container_of(b, containers)
+            if c is not None:
+                inside[b.id] = c.id
+                raw[(b.id, "isIn")] = c.id
+                raw[(b.id, "isOn")] = NONE
+                continue
+            raw[(b.id, "isIn")] = NONE
+            s = self._support_of(b, surfaces)
+            raw[(b.id, "isOn")] = s.id if s else NONE
+            if s:
+                on[b.id] = s.id
+        cache: dict[str, str] = {}
+
+        def loc_of(eid: str, depth: int = 0) -> str:
+            if eid in cache:
+                return cache[eid]
+            b = self.scene.bodies[eid]
+            if eid in self._held:
+                r = self._held[eid]
+            elif eid in inside and depth < 5:
+                r = loc_of(inside[eid], depth + 1)
+            elif eid in on and on[eid] in self.location_of_furniture:
+                r = self.location_of_furniture[on[eid]]
+            elif eid in self.location_of_furniture:
+                r = self.location_of_furniture[eid]
+            else:
+                r = self._location_at(b.position)
+            cache[eid] = r
+            return r
+
+        for b in objects:
+            raw[(b.id, "isAt")] = loc_of(b.id)
+            if b.kind == "object":
+                room = self.room_of(self.scene.bodies[self._held[b.id]].position) if b.id in self._held and \
+                    self._held[b.id] in self.scene.bodies else self.room_of(b.position)
+                raw[(b.id, "isInRoom")] = room or NONE
+        by_surface: dict[str, list[str]] = {}
+        for oid, sid in on.items():
+            by_surface.setdefault(sid, []).append(oid)
+        for sid, ids in by_surface.items():
+            for a in ids:
+                pa = self.scene.bodies[a].position
+                best, bd = NONE, math.inf
+                for o in ids:
+                    if o == a:
+                        continue
+                    po = self.scene.bodies[o].position
+                    d = math.hypot(pa[0] - po[0], pa[1] - po[1])
+                    if d <= self.params.next_to:
+                        raw[(a, f"isNextTo:{o}")] = True
+                        if d < bd:
+                            best, bd = o, d
+                raw[(a, "isNextTo")] = best
+        holding: dict[str, str] = {}
+        for oid, aid in self._held.items():
+            holding.setdefault(aid, oid)
+        for aid in agents:
+            raw[(aid, "hasObject")] = holding.get(aid, NONE)
+
+    # -- agents: isAt, isInRoom, isMoving, isMovingToward, isOrientedToward, pose ----------------
+    def _agent_facts(self, agents: dict[str, AgentState], objects: list[Body], t: float,
+                     raw: dict[tuple[str, str], Value]) -> None:
+        targets: list[tuple[str, tuple[float, float]]] = [(b.id, (b.position[0], b.position[1])) for b in objects]
+        targets += [(lid, (loc.position[0], loc.position[1])) for lid, loc in self.locations.items()]
+        targets += [(aid, (a.body[0], a.body[1])) for aid, a in agents.items() if a.present]
+        for aid, a in agents.items():
+            raw[(aid, "isAt")] = self._location_at(a.body) if a.present else NONE
+            raw[(aid, "isInRoom")] = a.room or NONE
+            tracker = self.trackers.get(aid)
+            if tracker is None:
+                tracker = self.trackers[aid] = MotionTracker(params=self.params.motion)
+            moving = tracker.update(t, (a.body[0], a.body[1]))
+            raw[(aid, "isMoving")] = moving
+            best_toward, best_rate = NONE, 0.0
+            best_orient, best_angle = NONE, math.inf
+            if a.present:
+                for tid, xy in targets:
+                    if tid == aid:
+                        continue
+                    if moving:
+                        rate = tracker.approach_rate(xy)
+                        if rate > self.params.motion.toward_speed:
+                            raw[(aid, f"isMovingToward:{tid}")] = True
+                            if rate > best_rate:
+                                best_toward, best_rate = tid, rate
+                    dist = math.hypot(xy[0] - a.body[0], xy[1] - a.body[1])
+                    if dist < 0.05 or dist > self.params.view_range:
+                        continue
+                    ang = angle_between(a.yaw, (a.body[0], a.body[1]), xy)
+                    if ang <= self.params.oriented_angle:
+                        raw[(aid, f"isOrientedToward:{tid}")] = True
+                        if ang < best_angle:
+                            best_orient, best_angle = tid, ang
+            raw[(aid, "isMovingToward")] = best_toward
+            raw[(aid, "isOrientedToward")] = best_orient
+            raw[(aid, "pose")] = self._pose(a)
+
+    def _pose(self, a: AgentState) -> str:
+        """``handover`` when the hand is extended forward at chest height, else ``rest``."""
+        if a.hand is None:
+            return "rest"
+        dx, dy = a.hand[0] - a.body[0], a.hand[1] - a.body[1]
+        forward = dx * math.cos(a.yaw) + dy * math.sin(a.yaw)
+        chest = 0.45 * a.model.height <= a.hand[2] <= 0.9 * a.model.height
+        return "handover" if forward >= self.params.handover_extension and chest else "rest"
+
+    # -- visibility and reachability (ray casting) -----------------------------------------------
+    def _in_fov(self, a: AgentState, p: Vec) -> bool:
+        dx, dy, dz = p[0] - a.eye[0], p[1] - a.eye[1], p[2] - a.eye[2]
+        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if dist > self.params.view_range:
+            return False
+        if dist < 0.3:
+            return True
+        gx, gy, gz = a.gaze
+        gaze_yaw = math.atan2(gy, gx)
+        h = angle_between(gaze_yaw, (a.eye[0], a.eye[1]), (p[0], p[1])) if math.hypot(dx, dy) > 1e-6 else 0.0
+        if h > a.model.fov / 2:
+            return False
+        gaze_pitch = math.atan2(gz, math.hypot(gx, gy))
+        pitch = math.atan2(dz, math.hypot(dx, dy))
+        return abs(pitch - gaze_pitch) <= a.model.vertical_fov / 2
+
+    def _visibility(self, agents: dict[str, AgentState], objects: list[Body]) -> dict[str, set[str]]:
+        starts: list[Vec] = []
+        ends: list[Vec] = []
+        jobs: list[tuple[str, str, int, int]] = []
+        seeables = objects + [self.scene.bodies[aid] for aid, a in agents.items() if a.present]
+        for aid, a in agents.items():
+            if not a.present:
+                continue
+            for b in seeables:
+                if b.id == aid:
+                    continue
+                if self.rooms and b.kind in ("object", "furniture"):
+                    r = self.room_of(b.position)
+                    if r is not None and r != a.room and b.id not in self._held:
+                        continue
+                pts = self.scene.sample_points(b.id, a.eye)
+                if b.id in agents:
+                    pts[3] = agents[b.id].eye
+                pts = [p for p in pts if self._in_fov(a, p)]
+                if not pts:
+                    continue
+                first = len(starts)
+                for p in pts:
+                    starts.append(_offset(a.eye, p, 0.3))
+                    ends.append(_beyond(a.eye, p, 0.02))
+                jobs.append((aid, b.id, first, len(pts)))
+            for lid, loc in self.locations.items():
+                if loc.furniture:
+                    continue
+                p = (loc.position[0], loc.position[1], 0.8)
+                if self.rooms and self.room_of(p) not in (None, a.room):
+                    continue
+                if self._in_fov(a, p):
+                    jobs.append((aid, lid, len(starts), 1))
+                    starts.append(_offset(a.eye, p, 0.3))
+                    ends.append(p)
+        hits = self.scene.cast(starts, ends)
+        seen: dict[str, set[str]] = {aid: {aid} for aid, a in agents.items() if a.present}
+        for aid, tid, first, n in jobs:
+            if tid in self.locations:
+                if hits[first] is None:
+                    seen[aid].add(tid)
+                continue
+            ok = sum(1 for h in hits[first:first + n] if h is None or h == tid)
+            need = 1 / SAMPLES if tid in agents else self.params.min_visible_fraction  # a visible head is enough
+            if ok / SAMPLES >= need - 1e-9:
+                seen[aid].add(tid)
+        for aid in seen:
+            for lid, loc in self.locations.items():
+                if loc.furniture and loc.furniture in seen[aid]:
+                    seen[aid].add(lid)
+            for oid, holder in self._held.items():
+                if holder == aid:
+                    seen[aid].add(oid)
+            if agents[aid].room:
+                seen[aid].add(agents[aid].room)
+        return seen
+
+    def _inside_views(self, agents: dict[str, AgentState], visible: dict[str, set[str]]) -> dict[str, set[str]]:
+        """Containers whose inside each agent sees: visible, and open with a clear ray to the inner
+        floor (an opaque basket seen from afar at a grazing angle hides its contents), or not opaque."""
+        starts: list[Vec] = []
+        ends: list[Vec] = []
+        jobs: list[tuple[str, str]] = []
+        out: dict[str, set[str]] = {aid: set() for aid in visible}
+        for aid, seen in visible.items():
+            for eid in seen:
+                b = self.scene.bodies.get(eid)
+                if b is None or not b.container:
+                    continue
+                if not b.opaque:
+                    out[aid].add(eid)
+                elif b.is_open:
+                    floor = (b.position[0], b.position[1], b.bottom + 0.04)
+                    starts.append(_offset(agents[aid].eye, floor, 0.3))
+                    ends.append(floor)
+                    jobs.append((aid, eid))
+        for (aid, eid), hit in zip(jobs, self.scene.cast(starts, ends)):
+            if hit is None:
+                out[aid].add(eid)
+        return out
+
+    def _reachability(self, agents: dict[str, AgentState], objects: list[Body]) -> dict[str, set[str]]:
+        starts: list[Vec] = []
+        ends: list[Vec] = []
+        jobs: list[tuple[str, str, int]] = []
+        result: dict[str, set[str]] = {aid: set() for aid in agents}
+        for aid, a in agents.items():
+            if not a.present:
+                continue
+            shoulder = (a.body[0], a.body[1], a.eye[2] - (0.3 if a.model.kind == "human" else 0.4))
+            for b in objects:
+                if self._held.get(b.id) == aid:
+                    result[aid].add(b.id)
+                    continue
+                near = b.closest_point(shoulder)
+                if _dist(near, shoulder) > a.model.reach:
+                    continue
+                top = (b.position[0], b.position[1], b.top - 0.01)
+                for p in (b.position, top):
+                    starts.append(_offset(shoulder, p, AGENT_OFFSET))
+                    ends.append(_beyond(shoulder, p, 0.02))
+                jobs.append((aid, b.id, len(starts) - 2))
+        hits = self.scene.cast(starts, ends)
+        for aid, tid, first in jobs:
+            if any(h is None or h == tid for h in hits[first:first + 2]):
+                result[aid].add(tid)
+        return result
+
+    # -- distances and areas ---------------------------------------------------------------------
+    def _distance_facts(self, agents: dict[str, AgentState], objects: list[Body],
+                        raw: dict[tuple[str, str], Value]) -> None:
+        body_th, hand_th = self.domain.body_distance, self.domain.hand_distance
+        for aid, a in agents.items():
+            if a.model.kind != "human":
+                continue
+            for b in objects:
+                if not a.present or (self.rooms and b.id not in self._held and
+                                     self.room_of(b.position) not in (None, a.room)):
+                    raw[(aid, f"distance:{b.id}")] = DistanceClass.OUT_OF_RANGE.value
+                    raw[(aid, f"handDistance:{b.id}")] = DistanceClass.OUT_OF_RANGE.value
+                    continue
+                near = b.closest_point((a.body[0], a.body[1], b.position[2]))
+                raw[(aid, f"distance:{b.id}")] = distance_class(math.hypot(near[0] - a.body[0], near[1] - a.body[1]),
+                                                                 body_th).value
+                if a.hand is not None:
+                    raw[(aid, f"handDistance:{b.id}")] = distance_class(_dist(b.closest_point(a.hand), a.hand),
+                                                                         hand_th).value
+            for lid, loc in self.locations.items():
+                d = math.hypot(loc.position[0] - a.body[0], loc.position[1] - a.body[1])
+                same = not self.rooms or self.room_of((loc.position[0], loc.position[1], 0)) in (None, a.room)
+                cls = distance_class(d, body_th) if a.present and same else DistanceClass.OUT_OF_RANGE
+                raw[(aid, f"distance:{lid}")] = cls.value
+
+    def _area_facts(self, agents: dict[str, AgentState], raw: dict[tuple[str, str], Value]) -> None:
+        for area in self.world.areas:
+            anchor = None
+            if area.attached_to is not None:
+                if area.attached_to in agents:
+                    a = agents[area.attached_to]
+                    anchor = (a.body[0], a.body[1], a.yaw)
+                elif area.attached_to in self.scene.bodies:
+                    b = self.scene.bodies[area.attached_to]
+                    anchor = (b.position[0], b.position[1], b.yaw)
+                else:
+                    continue
+            placed = PlacedArea(area, anchor)
+            target = None
+            if area.target is not None:
+                if area.target in agents:
+                    target = (agents[area.target].body[0], agents[area.target].body[1])
+                elif area.target in self.scene.bodies:
+                    p = self.scene.bodies[area.target].position
+                    target = (p[0], p[1])
+                elif area.target in self.locations:
+                    target = tuple(self.locations[area.target].position)
+            for aid, a in agents.items():
+                if aid == area.attached_to or not a.present:
+                    continue
+                xy = (a.body[0], a.body[1])
+                if placed.contains(xy):
+                    raw[(aid, f"isIn:{area.id}")] = True
+                    if area.target is not None and placed.looking_at(xy, a.yaw, target):
+                        raw[(aid, f"isLookingAt:{area.target}")] = True
+
+    # -- per-agent perception ----------------------------------------------------------------------
+    def _perception(self, agents: dict[str, AgentState], visible: dict[str, set[str]],
+                    raw: dict[tuple[str, str], Value]) -> tuple[dict[str, list[str]], dict[str, dict[str, list[str]]]]:
+        candidates = set(self.beliefs)
+        perceived: dict[str, list[str]] = {}
+        attrs: dict[str, dict[str, list[str]]] = {}
+        for aid, seen in visible.items():
+            a = agents[aid]
+            inside = self._see_inside.get(aid, set())
+            perceived[aid] = sorted(seen)
+            mine: dict[str, list[str]] = {}
+            for eid in seen:
+                if eid in self.locations or eid == a.room:
+                    continue
+                b = self.scene.bodies.get(eid)
+                preds = candidates
+                cont = raw.get((eid, "isIn"))
+                cbody = self.scene.bodies.get(cont) if isinstance(cont, str) and cont != NONE else None
+                touching = self._held.get(eid) == aid or (
+                    a.hand is not None and b is not None and _dist(b.closest_point(a.hand), a.hand) <= self.params.touch_distance)
+                out = []
+                for pred in sorted(preds):
+                    attr = attribute(self.domain, pred)
+                    is_cont = b is not None and b.container and pred in CONTAINER_ATTRS
+                    see_through = eid in inside if is_cont else (cbody is not None and cbody.id in inside)
+                    if perceivable(attr, entity_visible=True, container=None if is_cont else (cbody.id if cbody else None),
+                                   container_visible=cbody is not None and cbody.id in seen,
+                                   container_see_through=see_through, touching=touching, is_container=is_cont):
+                        out.append(pred)
+                if b is not None and b.container and eid in inside and "contents" not in out:
+                    out.append("contents")
+                mine[eid] = out
+            attrs[aid] = mine
+        return perceived, attrs
+
+
+AGENT_OFFSET = 0.3
+SAMPLES = 5
+
+
+def _dist(a: Vec, b: Vec) -> float:
+    return math.sqrt((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2)
+
+
+def _offset(start: Vec, end: Vec, d: float) -> Vec:
+    """``start`` moved ``d`` toward ``end`` (clears the viewer's own torso), never past half-way."""
+    L = _dist(start, end)
+    if L < 1e-9:
+        return start
+    k = min(d, L / 2) / L
+    return (start[0] + (end[0] - start[0]) * k, start[1] + (end[1] - start[1]) * k, start[2] + (end[2] - start[2]) * k)
+
+
+def _beyond(start: Vec, end: Vec, d: float) -> Vec:
+    L = _dist(start, end)
+    if L < 1e-9:
+        return end
+    k = (L + d) / L
+    return (start[0] + (end[0] - start[0]) * k, start[1] + (end[1] - start[1]) * k, start[2] + (end[2] - start[2]) * k)
