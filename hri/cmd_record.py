@@ -160,7 +160,12 @@ def _check(args, rec: Recording, keys: KeyFilter, window: Window) -> int:
     except (CheckError, KeyError) as exc:
         print(f"hri replay --check: {exc}", file=sys.stderr)
         return 3
-    return report(result)
+    code = report(result)
+    if code == 0 and not args.logs:
+        import shutil
+
+        shutil.rmtree(result.log_dir, ignore_errors=True)
+    return code
 
 
 # -- log ------------------------------------------------------------------------------------------

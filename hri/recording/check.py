@@ -279,7 +279,7 @@ def report(result: CheckResult, say: Callable[[str], None] = print) -> int:
     s = result.stats
     say(c.table())
     say(f"replayed {s.ticks} ticks ({s.sim_seconds:.2f} simulated s) in {s.wall_seconds:.2f} s "
-        f"= {s.speed_x:.1f}x real time (+{result.startup_seconds:.1f}s to start services); logs in {result.log_dir}")
+        f"= {s.speed_x:.1f}x real time (+{result.startup_seconds:.1f}s to start services)")
     for pr in result.problems:
         say(f"note: {pr}")
     if c.ok:
@@ -290,5 +290,6 @@ def report(result: CheckResult, say: Callable[[str], None] = print) -> int:
     assert first is not None
     say(f"DIFFERENT: {len(c.differences)} message(s) differ; first difference:")
     say(first.render())
+    say(f"service logs: {result.log_dir}")
     return 1
 

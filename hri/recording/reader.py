@@ -118,6 +118,7 @@ class Recording:
         if head != MAGIC:
             raise RecordingError(f"{self.path} is not an MCAP file (bad magic {head[:8]!r})")
         self._reset()
+        self._read = False
 
     def _reset(self) -> None:
         self.metadata: dict[str, dict[str, str]] = {}
@@ -135,6 +136,8 @@ class Recording:
     @property
     def status(self) -> str:
         """``complete``, ``truncated`` (not closed, e.g. SIGKILL) or ``damaged`` (corrupt bytes)."""
+        if not self._read:
+            self.scan()
         if any(d.kind != "truncated" for d in self.damage):
             return "damaged"
         if not self.complete or self.damage:
@@ -142,6 +145,8 @@ class Recording:
         return "complete"
 
     def problems(self) -> list[str]:
+        if not self._read:
+            self.scan()
         out = [str(d) for d in self.damage]
         for cid, n in sorted(self.unknown_channel.items()):
             out.append(f"{n} message(s) on channel {cid}, whose definition was lost with a damaged part; skipped")
@@ -200,6 +205,7 @@ class Recording:
                     break
                 yield from self._record(opcode, body, pos)
                 pos += _HEAD.size + length
+        self._read = True
 
     def _record(self, opcode: int, body: bytes, pos: int) -> Iterator[Recorded]:
         try:

@@ -1,0 +1,37 @@
+"""Test helpers: a lockstep clock source standing in for the simulator, and recording readers."""
+
+from __future__ import annotations
+
+import time
+
+from hri.service import Barrier
+from schemas.enums import EventKind
+from schemas.perception import Clock, PerceptionEvent
+
+
+def drive(bus, ticks: int, participants: list[str], *, dt: float = 0.1, scenario: str = "",
+          label_every: int = 5, timeout: float = 30.0) -> list[int]:
+    """Publish ``ticks`` lockstep ticks (a label event every few ticks, then the clock); wait acks.
+
+    Returns the ticks whose acks were late (empty when every participant kept up).
+    """
+    barrier = Barrier(bus)
+    late = []
+    for t in range(ticks):
+        now = round(t * dt, 9)
+        if t % label_every == 0:
+            bus.publish("perception/events", PerceptionEvent(kind=EventKind.LABEL, label=f"mark_{t}"), stamp=now)
+        bus.publish("clock", Clock(tick=t, time=now, dt=dt, scenario=scenario, participants=participants,
+                                   finished=t == ticks - 1), stamp=now)
+        if participants and barrier.wait(t, set(participants), timeout):
+            late.append(t)
+    return late
+
+
+def wait_until(pred, timeout: float = 15.0) -> bool:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if pred():
+            return True
+        time.sleep(0.05)
+    return False
