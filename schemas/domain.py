@@ -57,6 +57,13 @@ class Attribute(Strict):
     rule: ObservabilityRule | None = None
     values: list[Value] | None = Field(default=None, description="Closed set of values, if any.")
     geometric: bool = Field(default=False, description="Computed by situation assessment from geometry.")
+    phrases: dict[str, str] = Field(
+        default_factory=dict,
+        description=(
+            "How the robot says a value of this attribute (4.3.1 warnings), keyed by the value ('*' for any): "
+            "e.g. {'0': 'the {subject} is empty'}; placeholders {subject}, {value}, {believed}."
+        ),
+    )
 
     @model_validator(mode="after")
     def _rule_matches(self) -> "Attribute":
@@ -128,6 +135,50 @@ class Intention(Strict):
     relevant: list[str] = Field(
         default_factory=list, description="Predicates of the intention's MDP state space (empty: derived from the goal)."
     )
+    help_goal: str | None = Field(
+        default=None, description="Goal of the domain goal management requests to help with this intention (4.3.2)."
+    )
+    help_parameters: dict[str, str] = Field(
+        default_factory=dict, description="Parameters of the help goal; '$human' is the human whose intention it is."
+    )
+    description: str = ""
+
+
+class RecognitionSettings(Strict):
+    """Knobs of intention and action inference (4.2.2-4.2.4, 4.3.1); defaults are the thesis's tables."""
+
+    delta1: float = Field(default=0.5, ge=0, le=1, description="Threshold delta_1: a selected node has P > delta_1.")
+    delta2: float = Field(default=0.1, ge=0, le=1, description="Threshold delta_2: margin over every brother node.")
+    action_delta1: float | None = Field(default=None, ge=0, le=1, description="delta_1 for the action layer (default delta1).")
+    action_delta2: float | None = Field(default=None, ge=0, le=1, description="delta_2 for the action layer (default delta2).")
+    sigma: float = Field(default=0.2, gt=0, description="Hand-to-target distance (m) under which a hand action is performed.")
+    sigma_body: float = Field(default=0.9, gt=0, description="Body-to-target distance (m) under which a move is performed.")
+    leave_margin: float = Field(default=0.1, ge=0, description="Approach-and-leave: the hand has left once beyond sigma + this.")
+    discount: float = Field(default=0.8, gt=0, lt=1, description="Discount factor of the human MDPs (4.2.2).")
+    reward: float = Field(default=1000.0, gt=0, description="Reward of reaching an intention's goal (4.4.3).")
+    horizon: int = Field(default=6, ge=0, description="Policy steps simulated to find a future divergent fact (4.3.1).")
+    toward_window: float = Field(default=0.5, gt=0, description="Seconds over which a distance variation is measured.")
+    toward_epsilon: float = Field(default=0.03, ge=0, description="Metres the distance must shrink over the window to count as 'toward'.")
+    toward_table: list[list[float]] = Field(
+        default_factory=lambda: [[0.8, 0.2], [0.2, 0.8]],
+        description="P(toward | action): rows action=0/1, columns toward=false/true (table 4.3).",
+    )
+    distance_table: list[list[float]] = Field(
+        default_factory=lambda: [[0.16, 0.2, 0.25, 0.39], [0.39, 0.25, 0.2, 0.16]],
+        description="P(distance class | action): rows action=0/1, columns close/medium/far/out_of_range (table 4.4).",
+    )
+    help_after: int = Field(default=5, ge=1, description="Estimates an intention must stay selected before a help goal.")
+    max_states: int = Field(default=50000, ge=10, description="Bound on the states of one human MDP.")
+
+    @model_validator(mode="after")
+    def _tables(self) -> "RecognitionSettings":
+        for name, table, width in (("toward_table", self.toward_table, 2), ("distance_table", self.distance_table, 4)):
+            if len(table) != 2 or any(len(row) != width for row in table):
+                raise ValueError(f"{name} needs 2 rows (action false/true) of {width} probabilities")
+            for row in table:
+                if any(p < 0 for p in row) or abs(sum(row) - 1.0) > 1e-6:
+                    raise ValueError(f"{name}: each row must be probabilities summing to 1, got {row}")
+        return self
 
 
 class Method(Strict):
@@ -174,6 +225,7 @@ class Domain(Strict):
     goals: dict[str, GoalSpec] = Field(default_factory=dict)
     body_distance: DistanceThresholds = Field(default_factory=lambda: DistanceThresholds(close=1.0, medium=2.5, far=5.0))
     hand_distance: DistanceThresholds = Field(default_factory=lambda: DistanceThresholds(close=0.15, medium=0.5, far=1.2))
+    recognition: RecognitionSettings = Field(default_factory=RecognitionSettings)
 
     @model_validator(mode="after")
     def _references(self) -> "Domain":

@@ -1,10 +1,113 @@
-"""Bus adapter of `intention_recognition`. Skeleton until its issue lands: wired, validated, acking ticks."""
+"""Bus adapter of `intention_recognition` (thesis ch. 4): decodes, calls the cores, encodes.
 
-from services._skeleton import SkeletonService
+Inputs: ``beliefs/{agent}`` (belief models), ``perception/entities`` (poses), ``perception/events``
+(context changes), ``world/facts`` (validated and counted; the observation classes are computed
+from the poses). The scenario (``settings.scenario``) gives the domain, the world's entities and
+the contexts known at the start.
+
+Outputs, each tick (``on_tick``): ``intentions/{human}`` for every present monitored human,
+``actions/detected`` when an action is detected, ``intentions/{human}/warnings`` for a new
+divergent belief (never the same warning twice).
+"""
+
+from __future__ import annotations
+
+import logging
+
+from hri.service import Service
+from schemas.enums import EventKind, Severity
+
+from .entities import EntityTable, state_of
+from .mdp import MDPCache
+from .observations import PoseTracker, static_positions
+from .recognizer import HumanRecognizer
+
+log = logging.getLogger("intention_recognition")
 
 
-class IntentionRecognitionService(SkeletonService):
+class IntentionRecognitionService(Service):
     name = "intention_recognition"
+
+    def __init__(self, settings) -> None:
+        super().__init__(settings)
+        self.recognizers: dict[str, HumanRecognizer] = {}
+        self.contexts: dict[str, object] = {}
+        self.received = 0
+        self.loaded = None
+
+    def setup(self, bus) -> None:
+        super().setup(bus)
+        from sim.loader import ScenarioError, load_scenario
+
+        try:
+            self.loaded = load_scenario(self.settings.scenario)
+        except (ScenarioError, OSError) as exc:
+            bus.diagnose(f"cannot load scenario '{self.settings.scenario}': {exc}", severity=Severity.ERROR)
+            log.error("cannot load scenario %s: %s", self.settings.scenario, exc)
+        else:
+            self._build(self.loaded)
+        bus.subscribe("beliefs/{agent}", self._on_belief)
+        bus.subscribe("perception/entities", self._on_frame)
+        bus.subscribe("perception/events", self._on_event)
+        bus.subscribe("world/facts", self._on_facts)
+
+    def _build(self, loaded) -> None:
+        domain, sc = loaded.domain, loaded.scenario
+        entities = EntityTable.from_scenario(loaded).by_type
+        pos, flat = static_positions(loaded.world)
+        self.tracker = PoseTracker(domain, pos, flat)
+        mdps = MDPCache()
+        radius = {loc.id: loc.radius for loc in loaded.world.locations}
+        self.contexts = {k: v for k, v in sc.contexts.items() if k in domain.contexts}
+        for h in sc.agents.humans:
+            if h.monitored:
+                self.recognizers[h.id] = HumanRecognizer(
+                    domain, entities, h.id, self.tracker, mdps, robot=sc.agents.robot.id,
+                    belief_source=sc.belief_source, location_radius=radius)
+
+    # -- handlers -----------------------------------------------------------------------------
+    def _on_belief(self, msg, where) -> None:
+        self.received += 1
+        state = state_of(msg.facts)
+        for r in self.recognizers.values():
+            r.set_belief(msg.agent, state, present=msg.present)
+
+    def _on_frame(self, msg, where) -> None:
+        self.received += 1
+        if self.recognizers:
+            self.tracker.update(msg, msg.header.stamp if msg.header else 0.0)
+
+    def _on_event(self, msg, where) -> None:
+        self.received += 1
+        if msg.kind is EventKind.CONTEXT:
+            if not msg.name or msg.value is None:
+                self.bus.diagnose("context event without name or value", key=where.key)
+                return
+            if self.loaded is not None and msg.name not in self.loaded.domain.contexts:
+                self.bus.diagnose(f"unknown context '{msg.name}' (domain has {sorted(self.loaded.domain.contexts)})",
+                                  key=where.key)
+                return
+            self.contexts[msg.name] = msg.value
+
+    def _on_facts(self, msg, where) -> None:
+        self.received += 1
+
+    # -- tick ---------------------------------------------------------------------------------
+    def on_tick(self, clock) -> None:
+        for human, r in self.recognizers.items():
+            try:
+                res = r.step(clock.time, self.contexts)
+            except Exception as exc:  # a bad belief must not stop the other humans
+                log.exception("recognition of %s failed", human)
+                self.bus.diagnose(f"intention recognition of '{human}' failed: {exc}", severity=Severity.ERROR)
+                continue
+            if res is None:
+                continue
+            for d in res.detected:
+                self.bus.publish("actions/detected", d, stamp=clock.time)
+            if res.warning is not None:
+                self.bus.publish("intentions/{human}/warnings", res.warning, stamp=clock.time, human=human)
+            self.bus.publish("intentions/{human}", res.estimate, stamp=clock.time, human=human)
 
 
 SERVICE = IntentionRecognitionService

@@ -1,0 +1,98 @@
+"""Goal rules of the robot observer (2.3): proactive utterances and help goals (4.3.1, 4.3.2).
+
+* A divergent-belief warning becomes one ``warning`` utterance addressed to the human, the same
+  text being said at most once per human (the robot warns when the divergence matters, 4.3.1,
+  not at every tick).
+* An intention selected by the thresholds of 4.2.4 for ``help_after`` consecutive estimates
+  becomes a help goal (4.3.2): a :class:`GoalRequest` from ``goal_management`` whose beneficiary is
+  the human, named by the intention's ``help_goal`` (default: the intention's name).
+* When the selected intention changes (4.5) the previous help goal is cancelled and the new one
+  requested; a goal cancelled from the tablet is not requested again until the intention changes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from schemas.base import Message
+from schemas.domain import Domain
+from schemas.enums import GoalState
+from schemas.goals import GoalRequest, GoalStatus
+from schemas.intentions import DivergentBeliefWarning, IntentionEstimate
+from schemas.speech import Utterance
+from schemas.ui import UiCommand
+from schemas.enums import UiCommandKind
+
+
+@dataclass
+class HelpState:
+    intention: str | None = None
+    streak: int = 0
+    goal_id: str | None = None
+    suppressed: str | None = None
+
+
+@dataclass
+class GoalManager:
+    domain: Domain
+    said: set[tuple[str, str]] = field(default_factory=set)
+    humans: dict[str, HelpState] = field(default_factory=dict)
+    goals: dict[str, GoalStatus] = field(default_factory=dict)
+    counter: int = 0
+
+    def on_warning(self, w: DivergentBeliefWarning) -> list[Utterance]:
+        text = w.text.strip() or "there might be a problem with what you are doing"
+        key = (w.human, text)
+        if key in self.said:
+            return []
+        self.said.add(key)
+        return [Utterance(text=f"{w.human.capitalize()}, {text}" if not text.lower().startswith(w.human) else text,
+                          addressee=w.human, kind="warning")]
+
+    def on_estimate(self, e: IntentionEstimate) -> list[Message]:
+        st = self.humans.setdefault(e.human, HelpState())
+        current = e.most_likely_intention if e.intention_selected else None
+        out: list[Message] = []
+        if current != st.intention:
+            if st.goal_id is not None and current is not None:
+                out.append(self._status(st.goal_id, GoalState.CANCELLED,
+                                        f"{e.human}'s intention changed from {st.intention} to {current} (4.5)"))
+                st.goal_id = None
+            if current is not None:
+                st.intention, st.streak = current, 0
+                st.suppressed = None if st.suppressed != current else st.suppressed
+        if current is None:
+            return out
+        st.streak += 1
+        if st.goal_id is None and st.suppressed != current and st.streak >= self.domain.recognition.help_after:
+            out.append(self._request(e.human, current))
+            st.goal_id = out[-1].goal_id
+        return out
+
+    def _request(self, human: str, intention: str) -> GoalRequest:
+        spec = self.domain.intentions.get(intention)
+        name = (spec.help_goal if spec and spec.help_goal else intention)
+        params = {k: (human if v == "$human" else v) for k, v in (spec.help_parameters if spec else {}).items()}
+        self.counter += 1
+        gid = f"help-{human}-{intention}-{self.counter}".replace("_", "-")
+        self.goals[gid] = GoalStatus(goal_id=gid, name=name, state=GoalState.RECEIVED, reason=f"help {human} ({intention})")
+        return GoalRequest(goal_id=gid, name=name, parameters=params, requester="goal_management",
+                           beneficiary=human, priority=10)
+
+    def _status(self, gid: str, state: GoalState, reason: str) -> GoalStatus:
+        old = self.goals.get(gid)
+        st = GoalStatus(goal_id=gid, name=old.name if old else gid, state=state, reason=reason)
+        self.goals[gid] = st
+        return st
+
+    def on_ui(self, cmd: UiCommand) -> list[Message]:
+        if cmd.kind is not UiCommandKind.CANCEL_GOAL or cmd.goal_id not in self.goals:
+            return []
+        for st in self.humans.values():
+            if st.goal_id == cmd.goal_id:
+                st.suppressed, st.goal_id = st.intention, None
+        return [self._status(cmd.goal_id, GoalState.CANCELLED, f"cancelled from the tablet by {cmd.user or 'a user'}")]
+
+    def on_status(self, status: GoalStatus) -> None:
+        if status.goal_id in self.goals:
+            self.goals[status.goal_id] = status

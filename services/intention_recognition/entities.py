@@ -1,0 +1,133 @@
+"""Typed entities, belief states and grounded human actions shared by the IG and the MDPs (4.2).
+
+A *state* is the mapping ``(subject, predicate) -> value`` of :mod:`hri.logic`, built from a
+:class:`~schemas.facts.BeliefModel` (facts that still hold). A grounded action is named
+``name(arg1,arg2,...)`` with its arguments in the order of the action's parameters, so the
+Intention Graph's action nodes and the MDPs' actions share ids.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+
+from hri import logic
+from schemas.domain import Action, Domain
+from schemas.facts import Fact
+
+
+@dataclass(frozen=True)
+class GroundedAction:
+    """One applicable ``(name, binding)`` of a domain action for one actor."""
+
+    id: str
+    name: str
+    binding: tuple[tuple[str, object], ...]
+    target: str | None
+
+    @property
+    def bind(self) -> dict[str, object]:
+        return dict(self.binding)
+
+    def parameters(self) -> dict[str, str]:
+        return {k[1:]: str(v) for k, v in self.binding}
+
+
+def ancestors(domain: Domain, typ: str) -> list[str]:
+    """``typ`` and its parent types, nearest first (the domain's ``types`` table)."""
+    out, seen = [], set()
+    t: str | None = typ
+    while t is not None and t not in seen:
+        out.append(t)
+        seen.add(t)
+        t = domain.types.get(t)
+    return out
+
+
+@dataclass
+class EntityTable:
+    """Entity ids by type (with every ancestor type), from the world and the agents of a scenario."""
+
+    by_type: dict[str, list[str]] = field(default_factory=dict)
+
+    def add(self, domain: Domain, entity: str, typ: str) -> None:
+        for t in ancestors(domain, typ):
+            bucket = self.by_type.setdefault(t, [])
+            if entity not in bucket:
+                bucket.append(entity)
+
+    def frozen(self) -> tuple[tuple[str, tuple[str, ...]], ...]:
+        return tuple(sorted((t, tuple(sorted(ids))) for t, ids in self.by_type.items()))
+
+    @classmethod
+    def from_scenario(cls, loaded) -> "EntityTable":
+        """Entities of a :class:`sim.loader.LoadedScenario` (world, robot and humans)."""
+        domain, world, sc = loaded.domain, loaded.world, loaded.scenario
+        table = cls()
+        for loc in world.locations:
+            table.add(domain, loc.id, "location")
+        for room in world.rooms:
+            table.add(domain, room.id, "room")
+        for area in world.areas:
+            table.add(domain, area.id, "area")
+        for f in world.furniture:
+            table.add(domain, f.id, f.type)
+            table.add(domain, f.id, "furniture")
+        for o in world.objects:
+            table.add(domain, o.id, o.type)
+            table.add(domain, o.id, "object")
+        table.add(domain, sc.agents.robot.id, "robot")
+        table.add(domain, sc.agents.robot.id, "agent")
+        for h in sc.agents.humans:
+            table.add(domain, h.id, "human")
+            table.add(domain, h.id, "agent")
+        return table
+
+
+def state_of(facts: Iterable[Fact]) -> dict[tuple[str, str], object]:
+    """The current state of a belief model: facts whose interval is still open."""
+    return {(f.subject, f.predicate): f.value for f in facts if f.until is None}
+
+
+def actor_parameter(action: Action, entities: Mapping[str, list[str]], actor: str) -> str | None:
+    """The parameter that names who performs ``action``: the first one whose type ``actor`` has."""
+    for name, typ in action.parameters.items():
+        if actor in entities.get(typ, ()):
+            return name
+    return None
+
+
+def human_actions(domain: Domain, entities: Mapping[str, list[str]], human: str) -> dict[str, tuple[Action, str]]:
+    """Domain actions a human may perform, with the parameter bound to the human."""
+    out = {}
+    for name, action in domain.actions.items():
+        if "human" not in action.agents:
+            continue
+        actor = actor_parameter(action, entities, human)
+        if actor is not None:
+            out[name] = (action, actor)
+    return out
+
+
+def action_id(name: str, action: Action, binding: Mapping[str, object]) -> str:
+    return f"{name}({','.join(str(binding[f'${p}']) for p in action.parameters)})"
+
+
+def ground(name: str, action: Action, actor: str, human: str, state: logic.State,
+           entities: Mapping[str, list[str]]) -> list[GroundedAction]:
+    """Every grounding of ``action`` performed by ``human`` whose preconditions hold in ``state``."""
+    out = []
+    for b in logic.groundings(action, state, entities, fixed={actor: human}):
+        params = {f"${p}": b[f"${p}"] for p in action.parameters}
+        target = b.get(action.target)
+        out.append(GroundedAction(action_id(name, action, params), name, tuple(sorted(params.items())),
+                                  None if target is None else str(target)))
+    return out
+
+
+def applicable(domain: Domain, entities: Mapping[str, list[str]], human: str, state: logic.State) -> list[GroundedAction]:
+    """Action nodes of an IG: the human's actions whose preconditions hold in ``state`` (4.2)."""
+    out: list[GroundedAction] = []
+    for name, (action, actor) in human_actions(domain, entities, human).items():
+        out.extend(ground(name, action, actor, human, state, entities))
+    return sorted(out, key=lambda g: g.id)

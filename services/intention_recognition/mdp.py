@@ -1,0 +1,253 @@
+"""Human MDPs: one per intention, generated from the domain's actions and the intention's goal (4.2.2).
+
+* **State space.** The facts the intention needs: the ``relevant`` predicates of the intention (plus
+  those of its goal), or else the predicates of its goal closed under "predicates in the preconditions of an action that
+  sets a relevant predicate" (backward relevance). A state is the tuple of every
+  ``(subject, predicate, value)`` of those predicates. States are enumerated by reachability from
+  every belief state the MDP is asked about, with :func:`hri.logic.groundings` and
+  :func:`hri.logic.apply` (the same action definitions as belief management and the planner). Values
+  of unreachable states never influence reachable ones, so this equals value iteration on the
+  Cartesian product of the values the domain allows, restricted to what can happen.
+* **Actions.** The human's actions (4.4.3) that set a relevant predicate; others have ``Q = 0``.
+* **Reward.** ``R`` (default 1000, as in 4.4.3) on a transition into a goal state; goal states
+  are absorbing with value 0.
+* **Solver.** Deterministic transitions ("most likely effects", 4.3.1) stored as an index tensor
+  ``next[action, state]`` (-1 where the action is not applicable); vectorised value iteration with
+  numpy. Solved once per (intention, domain, human, entity set) and cached; asking about a new
+  belief state extends the state space and re-solves.
+
+``P(a | I_i) = Q_i(s, a) / sum_b Q_i(s, b)`` (formula 4.1) is :meth:`HumanMDP.action_distribution`.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections import deque
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from hri import logic
+from schemas.domain import Domain, Intention
+
+from .entities import GroundedAction, ground, human_actions
+
+log = logging.getLogger("intention_recognition.mdp")
+
+StateKey = tuple[tuple[str, str, object], ...]
+
+
+class ImpossibleIntention(ValueError):
+    """An intention that cannot be modelled (unknown predicates, empty goal)."""
+
+
+def relevant_predicates(domain: Domain, intention: Intention) -> set[str]:
+    """The intention's MDP state variables: given, or derived from its goal (backward relevance)."""
+    goal: set[str] = set()
+    for cond in intention.goal:
+        pat = cond if isinstance(cond, list) else getattr(cond, "not_", None)
+        if pat is not None and not logic.is_var(pat[1]):
+            goal.add(str(pat[1]))
+    if not goal:
+        raise ImpossibleIntention("the goal names no predicate")
+    if intention.relevant:
+        return set(intention.relevant) | goal
+    rel = set(goal)
+    changed = True
+    while changed:
+        changed = False
+        for action in domain.actions.values():
+            if not any(str(p[1]) in rel for p in action.postconditions):
+                continue
+            for cond in action.preconditions:
+                pat = cond if isinstance(cond, list) else getattr(cond, "not_", None)
+                if pat is not None and str(pat[1]) not in rel:
+                    rel.add(str(pat[1]))
+                    changed = True
+    return rel
+
+
+def _canon(v: object) -> object:
+    """Numbers compare by value across int/float/bool (capacity 1 == 1.0); keys need one spelling."""
+    if isinstance(v, bool):
+        return v
+    if isinstance(v, (int, float)):
+        return float(v)
+    return v
+
+
+@dataclass
+class Edge:
+    action: GroundedAction
+    next: int
+
+
+class HumanMDP:
+    """The MDP of one intention of one human, with its cached action-value function."""
+
+    def __init__(self, domain: Domain, intention: str, human: str, entities: Mapping[str, list[str]], *,
+                 discount: float | None = None, reward: float | None = None, max_states: int | None = None) -> None:
+        if intention not in domain.intentions:
+            raise ImpossibleIntention(f"unknown intention '{intention}'; known: {', '.join(domain.intentions)}")
+        settings = domain.recognition
+        self.domain = domain
+        self.name = intention
+        self.spec = domain.intentions[intention]
+        self.human = human
+        self.entities = {t: list(ids) for t, ids in entities.items()}
+        self.discount = settings.discount if discount is None else discount
+        self.reward = settings.reward if reward is None else reward
+        self.max_states = settings.max_states if max_states is None else max_states
+        self.relevant = relevant_predicates(domain, self.spec)
+        self.actions = {
+            name: (a, actor) for name, (a, actor) in human_actions(domain, self.entities, human).items()
+            if any(str(p[1]) in self.relevant for p in a.postconditions)
+        }
+        self.states: list[StateKey] = []
+        self.index: dict[StateKey, int] = {}
+        self.edges: list[list[Edge]] = []
+        self.goal: list[bool] = []
+        self.action_ids: dict[str, int] = {}
+        self.q = np.zeros((0, 0))
+        self.v = np.zeros(0)
+        self.truncated = False
+        self.solves = 0
+
+    # -- states -------------------------------------------------------------------------------
+    def project(self, state: logic.State) -> StateKey:
+        """The belief state restricted to the relevant predicates."""
+        return tuple(sorted(((s, p, _canon(v)) for (s, p), v in state.items() if p in self.relevant), key=repr))
+
+    @staticmethod
+    def as_state(key: StateKey) -> dict[tuple[str, str], object]:
+        return {(s, p): v for s, p, v in key}
+
+    def is_goal(self, state: logic.State) -> bool:
+        return any(True for _ in logic.satisfy(self.spec.goal, state, {"$human": self.human}))
+
+    def _add(self, key: StateKey) -> int:
+        i = len(self.states)
+        self.states.append(key)
+        self.index[key] = i
+        self.edges.append([])
+        self.goal.append(self.is_goal(self.as_state(key)))
+        return i
+
+    def _explore(self, start: StateKey) -> None:
+        frontier = deque([self._add(start)])
+        while frontier:
+            i = frontier.popleft()
+            if self.goal[i]:
+                continue
+            state = self.as_state(self.states[i])
+            for name, (action, actor) in self.actions.items():
+                for g in ground(name, action, actor, self.human, state, self.entities):
+                    key = self.project(logic.apply(action, g.bind, state))
+                    if key == self.states[i]:
+                        continue
+                    j = self.index.get(key)
+                    if j is None:
+                        if len(self.states) >= self.max_states:
+                            self.truncated = True
+                            continue
+                        j = self._add(key)
+                        frontier.append(j)
+                    self.edges[i].append(Edge(g, j))
+        if self.truncated:
+            log.warning("MDP of %s/%s truncated at %d states", self.human, self.name, self.max_states)
+
+    def ensure(self, state: logic.State) -> int:
+        """Index of ``state``'s projection, exploring from it and re-solving if it is new."""
+        key = self.project(state)
+        i = self.index.get(key)
+        if i is None:
+            self._explore(key)
+            self.solve()
+            i = self.index[key]
+        return i
+
+    # -- solver -------------------------------------------------------------------------------
+    def solve(self, tol: float = 1e-9, max_iter: int = 10000) -> int:
+        """Vectorised value iteration; returns the number of sweeps."""
+        for edges in self.edges:
+            for e in edges:
+                self.action_ids.setdefault(e.action.id, len(self.action_ids))
+        n, m = len(self.states), len(self.action_ids)
+        nxt = np.full((m, n), -1, dtype=np.int64)
+        rew = np.zeros((m, n))
+        goal = np.asarray(self.goal, dtype=bool)
+        for i, edges in enumerate(self.edges):
+            for e in edges:
+                a = self.action_ids[e.action.id]
+                nxt[a, i] = e.next
+                rew[a, i] = self.reward if goal[e.next] else 0.0
+        valid = nxt >= 0
+        safe = np.where(valid, nxt, 0)
+        v = np.zeros(n)
+        sweeps = 0
+        for sweeps in range(1, max_iter + 1):
+            q = np.where(valid, rew + self.discount * v[safe], 0.0)
+            nv = q.max(axis=0) if m else np.zeros(n)
+            done = np.max(np.abs(nv - v), initial=0.0) < tol
+            v = nv
+            if done:
+                break
+        self.q = np.where(valid, rew + self.discount * v[safe], 0.0)
+        self.v = v
+        self.solves += 1
+        return sweeps
+
+    # -- queries ------------------------------------------------------------------------------
+    def q_value(self, state: logic.State, action_id: str) -> float:
+        """``Q_i(s, a)``: 0 for an action that is not applicable or not part of this MDP."""
+        i = self.ensure(state)
+        a = self.action_ids.get(action_id)
+        return 0.0 if a is None else float(self.q[a, i])
+
+    def q_values(self, state: logic.State, action_ids: Iterable[str]) -> dict[str, float]:
+        i = self.ensure(state)
+        return {a: (0.0 if (k := self.action_ids.get(a)) is None else float(self.q[k, i])) for a in action_ids}
+
+    def value(self, state: logic.State) -> float:
+        return float(self.v[self.ensure(state)])
+
+    def action_distribution(self, state: logic.State, action_ids: Iterable[str]) -> dict[str, float] | None:
+        """Formula 4.1 over the monitored actions; None when no action leads to the goal."""
+        q = self.q_values(state, list(action_ids))
+        total = sum(q.values())
+        if total <= 0:
+            return None
+        return {a: x / total for a, x in q.items()}
+
+    def rollout(self, state: logic.State, horizon: int) -> list[GroundedAction]:
+        """The policy's next ``horizon`` actions from ``state``, taking the most likely effects (4.3.1)."""
+        i = self.ensure(state)
+        out: list[GroundedAction] = []
+        for _ in range(horizon):
+            if self.goal[i] or not self.edges[i]:
+                break
+            best = max(self.edges[i], key=lambda e: (self.q[self.action_ids[e.action.id], i], e.action.id))
+            if self.q[self.action_ids[best.action.id], i] <= 0:
+                break
+            out.append(best.action)
+            i = best.next
+        return out
+
+
+class MDPCache:
+    """Solved human MDPs, one per (domain, intention, human, entity set, discount, reward)."""
+
+    def __init__(self) -> None:
+        self._mdps: dict[tuple, HumanMDP] = {}
+
+    def get(self, domain: Domain, intention: str, human: str, entities: Mapping[str, list[str]]) -> HumanMDP:
+        frozen = tuple(sorted((t, tuple(sorted(ids))) for t, ids in entities.items()))
+        key = (domain.name, intention, human, frozen, domain.recognition.discount, domain.recognition.reward)
+        mdp = self._mdps.get(key)
+        if mdp is None:
+            mdp = self._mdps[key] = HumanMDP(domain, intention, human, entities)
+        return mdp
+
+    def __len__(self) -> int:
+        return len(self._mdps)

@@ -1,0 +1,124 @@
+"""Observation values of the IG from perception poses (4.2.3): distance classes and their variation.
+
+For each action node the observations are about the action's *target*:
+
+* ``body`` actions (moving to a place): ``body_distance`` (class of the body-to-target distance,
+  with the domain's ``body_distance`` thresholds) and ``body_toward`` (the distance shrank by more
+  than ``toward_epsilon`` over the last ``toward_window`` seconds);
+* ``hand`` and ``approach_leave`` actions: ``hand_distance`` and ``hand_toward``, the same for the
+  right hand with the ``hand_distance`` thresholds.
+
+Distances to places and furniture are horizontal (they have no height); to objects they are 3-D.
+Time comes from the perception stamps, never from the wall clock.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from collections.abc import Mapping
+
+from schemas.domain import Action, DistanceThresholds, Domain
+from schemas.enums import DistanceClass, EntityKind
+from schemas.perception import EntityFrame
+
+Point = tuple[float, float, float]
+
+KINDS = {"body": ("body_distance", "body_toward"), "hand": ("hand_distance", "hand_toward"),
+         "approach_leave": ("hand_distance", "hand_toward")}
+PART = {"body": "body", "hand": "right_hand", "approach_leave": "right_hand"}
+
+
+def observation_kinds(action: Action) -> tuple[str, ...]:
+    return KINDS[action.observation]
+
+
+def distance_class(d: float, th: DistanceThresholds) -> DistanceClass:
+    if d <= th.close:
+        return DistanceClass.CLOSE
+    if d <= th.medium:
+        return DistanceClass.MEDIUM
+    if d <= th.far:
+        return DistanceClass.FAR
+    return DistanceClass.OUT_OF_RANGE
+
+
+class PoseTracker:
+    """Latest poses of every entity and a short history of distances per (agent part, target)."""
+
+    def __init__(self, domain: Domain, static: Mapping[str, Point] | None = None, flat: set[str] | None = None) -> None:
+        self.domain = domain
+        self.window = domain.recognition.toward_window
+        self.eps = domain.recognition.toward_epsilon
+        self.static = dict(static or {})
+        self.flat = set(flat or ())
+        self.poses: dict[str, Point] = {}
+        self.time = 0.0
+        self.history: dict[tuple[str, str], deque[tuple[float, float]]] = {}
+
+    def update(self, frame: EntityFrame, stamp: float) -> None:
+        self.time = stamp
+        for e in frame.entities:
+            p = e.pose.position
+            self.poses[e.id] = (p.x, p.y, p.z)
+            if e.kind in (EntityKind.FURNITURE, EntityKind.LOCATION, EntityKind.AREA):
+                self.flat.add(e.id)
+
+    def position(self, entity: str) -> Point | None:
+        return self.poses.get(entity) or self.static.get(entity)
+
+    def distance(self, part_id: str, target: str) -> float | None:
+        a, b = self.position(part_id), self.position(target)
+        if a is None or b is None:
+            return None
+        if target in self.flat or part_id.endswith(".body"):
+            return math.hypot(a[0] - b[0], a[1] - b[1])
+        return math.dist(a, b)
+
+    def _track(self, part_id: str, target: str, d: float) -> bool:
+        """Record ``d`` and tell whether the distance shrank over the window."""
+        h = self.history.setdefault((part_id, target), deque())
+        if not h or h[-1][0] < self.time:
+            h.append((self.time, d))
+        while len(h) > 1 and h[1][0] <= self.time - self.window:
+            h.popleft()
+        return h[0][1] - d > self.eps
+
+    def observe(self, human: str, observation: str, target: str | None) -> dict[str, object]:
+        """Values of the observation nodes of one action (empty if the target cannot be located)."""
+        if target is None:
+            return {}
+        part_id = f"{human}.{PART[observation]}"
+        d = self.distance(part_id, target)
+        if d is None:
+            return {}
+        th = self.domain.body_distance if observation == "body" else self.domain.hand_distance
+        dist_kind, toward_kind = KINDS[observation]
+        return {dist_kind: distance_class(d, th).value, toward_kind: self._track(part_id, target, d)}
+
+    def raw_distance(self, human: str, observation: str, target: str | None) -> float | None:
+        if target is None:
+            return None
+        return self.distance(f"{human}.{PART[observation]}", target)
+
+
+def static_positions(world) -> tuple[dict[str, Point], set[str]]:
+    """Positions of places and furniture of a world file, and the ids measured horizontally."""
+    pos: dict[str, Point] = {}
+    flat: set[str] = set()
+    for loc in world.locations:
+        pos[loc.id] = (loc.position[0], loc.position[1], 0.0)
+        flat.add(loc.id)
+    for f in world.furniture:
+        pos[f.id] = tuple(f.position)  # type: ignore[assignment]
+        flat.add(f.id)
+    for a in world.areas:
+        if a.center is not None:
+            pos[a.id] = (a.center[0], a.center[1], 0.0)
+            flat.add(a.id)
+    for r in world.rooms:
+        xs = [p[0] for p in r.polygon]
+        ys = [p[1] for p in r.polygon]
+        pos.setdefault(r.id, (sum(xs) / len(xs), sum(ys) / len(ys), 0.0))
+        flat.add(r.id)
+    return pos, flat

@@ -1,0 +1,235 @@
+"""Continuous intention and action inference for one monitored human (4.2.4, 4.2.5, 4.3.1, 4.5).
+
+Each tick :meth:`HumanRecognizer.step`:
+
+1. takes the human's belief model (or the robot's, ``belief_source='robot'``, test 3 of 4.4.4)
+   with the postconditions of actions it detected but belief management has not applied yet;
+2. lists the action nodes (the human's actions applicable in that belief) and ``P(a | I_i)`` from
+   the cached human MDPs; rebuilds the Intention Graph only when these change, that is when an
+   action was performed (4.2);
+3. sets the evidence (contexts, observation classes from the poses) and infers the posteriors;
+4. selects the most likely intention and action with the thresholds delta_1 / delta_2 (4.2.4);
+5. detects a performed action when the selected action's geometry agrees: the hand within sigma of
+   the target (``hand``), the body within the place (``body``), or the hand coming within sigma and
+   then leaving (``approach_leave``);
+6. looks for a divergent belief behind the selected action of the selected intention (4.3.1).
+
+Inference never stops once an intention is selected, so a human who changes his mind is followed
+(4.5). With ``use_intentions=False`` the graph has only actions and observations (4.2.5).
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from hri import logic
+from schemas.actions import DetectedAction, Triple
+from schemas.domain import Domain
+from schemas.facts import Divergence
+from schemas.intentions import DivergentBeliefWarning, IntentionEstimate
+
+from .divergence import FoundBy, facts_signature, search, warning_text
+from .entities import GroundedAction, applicable
+from .graph import ActionNode, GraphError, IntentionGraph, contexts_of, intention_nodes
+from .mdp import MDPCache
+from .observations import PoseTracker, observation_kinds
+
+log = logging.getLogger("intention_recognition")
+
+PENDING_SECONDS = 3.0
+"""How long a detected action's postconditions are re-applied over incoming belief models."""
+
+
+def select(probs: Mapping[str, float], delta1: float, delta2: float) -> tuple[str | None, bool]:
+    """The most likely node and whether it passes the rules of 4.2.4.
+
+    ``P(n) > delta_1`` and ``P(n) > P(b) + delta_2`` for every brother ``b``.
+    """
+    if not probs:
+        return None, False
+    best = max(sorted(probs), key=lambda k: probs[k])
+    p = probs[best]
+    ok = p > delta1 and all(p > q + delta2 for k, q in probs.items() if k != best)
+    return best, ok
+
+
+@dataclass
+class Pending:
+    postconditions: list[tuple]
+    until: float
+
+
+@dataclass
+class StepResult:
+    estimate: IntentionEstimate
+    detected: list[DetectedAction] = field(default_factory=list)
+    warning: DivergentBeliefWarning | None = None
+
+
+class HumanRecognizer:
+    """The Intention Graph of one human over time, with action detection and divergence search."""
+
+    def __init__(self, domain: Domain, entities: Mapping[str, list[str]], human: str, tracker: PoseTracker,
+                 mdps: MDPCache | None = None, *, robot: str = "robot", belief_source: str = "human",
+                 use_intentions: bool = True, location_radius: Mapping[str, float] | None = None) -> None:
+        if belief_source not in ("human", "robot"):
+            raise ValueError(f"belief_source must be 'human' or 'robot', got '{belief_source}'")
+        self.domain = domain
+        self.entities = {t: list(v) for t, v in entities.items()}
+        self.human = human
+        self.robot = robot
+        self.tracker = tracker
+        self.mdps = mdps or MDPCache()
+        self.belief_source = belief_source
+        self.use_intentions = use_intentions and bool(domain.intentions)
+        self.settings = domain.recognition
+        self.location_radius = dict(location_radius or {})
+        self.beliefs: dict[str, dict[tuple[str, str], object]] = {}
+        self.present = True
+        self.pending: list[Pending] = []
+        self.ctx_nodes = contexts_of(domain)
+        self.int_nodes = intention_nodes(domain) if self.use_intentions else []
+        self.graph: IntentionGraph | None = None
+        self.graph_key: tuple | None = None
+        self.graph_builds = 0
+        self.armed: dict[str, float] = {}
+        self.last_detected: tuple[str, float] | None = None
+        self.warned: set[tuple] = set()
+        self.counter = 0
+
+    # -- inputs -------------------------------------------------------------------------------
+    def set_belief(self, agent: str, state: dict[tuple[str, str], object], *, present: bool = True) -> None:
+        self.beliefs[agent] = dict(state)
+        if agent == self.human:
+            self.present = present
+
+    def belief(self, agent: str, now: float) -> dict[tuple[str, str], object] | None:
+        """An agent's belief with the pending postconditions of detected actions applied."""
+        state = self.beliefs.get(agent)
+        if state is None:
+            return None
+        state = dict(state)
+        self.pending = [p for p in self.pending if p.until >= now]
+        for p in self.pending:
+            for s, pr, v in p.postconditions:
+                state[(s, pr)] = v
+        return state
+
+    # -- one tick -----------------------------------------------------------------------------
+    def step(self, now: float, contexts: Mapping[str, object]) -> StepResult | None:
+        source = self.human if self.belief_source == "human" else self.robot
+        state = self.belief(source, now)
+        if state is None or not self.present:
+            return None
+        ctx = {k: v for k, v in contexts.items() if k in self.ctx_nodes}
+        estimate = IntentionEstimate(human=self.human, belief_source=source, contexts=dict(ctx))
+        acts = applicable(self.domain, self.entities, self.human, state)
+        if not acts:
+            return StepResult(estimate)
+        dists = {}
+        if self.use_intentions:
+            ids = [a.id for a in acts]
+            for node in self.int_nodes:
+                dists[node.name] = self.mdps.get(self.domain, node.name, self.human, self.entities).action_distribution(state, ids)
+        key = (tuple(a.id for a in acts),
+               tuple(sorted((k, None if d is None else tuple(round(x, 12) for x in d.values())) for k, d in dists.items())))
+        if key != self.graph_key:
+            nodes = [ActionNode(a.id, observation_kinds(self.domain.actions[a.name])) for a in acts]
+            self.graph = IntentionGraph(self.ctx_nodes, self.int_nodes, nodes, dists,
+                                        toward_table=self.settings.toward_table,
+                                        distance_table=self.settings.distance_table)
+            self.graph_key = key
+            self.graph_builds += 1
+        assert self.graph is not None
+        obs: dict[tuple[str, str], object] = {}
+        for a in acts:
+            for kind, value in self.tracker.observe(self.human, self.domain.actions[a.name].observation, a.target).items():
+                obs[(a.id, kind)] = value
+        try:
+            post = self.graph.query(ctx, obs)
+        except (GraphError, ValueError) as exc:
+            log.warning("%s: pgmpy query failed (%s); using enumeration", self.human, exc)
+            post = self.graph.enumerate(ctx, obs)
+        s = self.settings
+        best_i, ok_i = select(post.intentions, s.delta1, s.delta2)
+        best_a, ok_a = select(post.actions, s.action_delta1 if s.action_delta1 is not None else s.delta1,
+                              s.action_delta2 if s.action_delta2 is not None else s.delta2)
+        estimate = estimate.model_copy(update=dict(
+            intentions=post.intentions, actions=post.actions, most_likely_intention=best_i,
+            most_likely_action=best_a, intention_selected=ok_i, action_selected=ok_a))
+        result = StepResult(estimate)
+        by_id = {a.id: a for a in acts}
+        detected = self._detect(by_id, best_a, ok_a, post.actions, now)
+        if detected is not None:
+            result.detected.append(detected)
+        if ok_i and ok_a and best_i is not None and best_a is not None and detected is None:
+            result.warning = self._divergence(best_i, by_id[best_a], now)
+        return result
+
+    # -- detection (4.2.4) --------------------------------------------------------------------
+    def _detect(self, by_id: dict[str, GroundedAction], best: str | None, selected: bool,
+                probs: Mapping[str, float], now: float) -> DetectedAction | None:
+        s = self.settings
+        for aid in list(self.armed):
+            g = by_id.get(aid)
+            if g is None:
+                del self.armed[aid]
+                continue
+            d = self.tracker.raw_distance(self.human, "approach_leave", g.target)
+            if d is not None and d > s.sigma + s.leave_margin:
+                started = self.armed.pop(aid)
+                return self._performed(g, started, now, probs.get(aid, 0.0))
+        if best is None or not selected:
+            return None
+        g = by_id[best]
+        action = self.domain.actions[g.name]
+        if self.last_detected and self.last_detected[0] == g.id and now - self.last_detected[1] < PENDING_SECONDS:
+            return None
+        d = self.tracker.raw_distance(self.human, action.observation, g.target)
+        if d is None:
+            return None
+        if action.observation == "body":
+            radius = max(s.sigma_body, self._radius(g.target))
+            return self._performed(g, now, now, probs[best]) if d <= radius else None
+        if d > s.sigma:
+            return None
+        if action.observation == "approach_leave":
+            self.armed.setdefault(g.id, now)
+            return None
+        return self._performed(g, now, now, probs[best])
+
+    def _radius(self, target: str | None) -> float:
+        return self.location_radius.get(target or "", 0.0)
+
+    def _performed(self, g: GroundedAction, started: float, now: float, p: float) -> DetectedAction:
+        action = self.domain.actions[g.name]
+        posts = logic.postconditions(action, g.bind)
+        self.pending.append(Pending([tuple(x) for x in posts], now + PENDING_SECONDS))
+        self.last_detected = (g.id, now)
+        self.armed.clear()
+        self.counter += 1
+        return DetectedAction(
+            action_id=f"{self.human}-{self.counter}-{g.name}", agent=self.human, action=g.name, target=g.target,
+            parameters=g.parameters(), postconditions=[Triple(subject=str(a), predicate=str(b), value=c) for a, b, c in posts],
+            confidence=max(0.0, min(1.0, p)), ground_truth=False, started=started, ended=now)
+
+    # -- proactive behaviour (4.3.1) ----------------------------------------------------------
+    def _divergence(self, intention: str, action: GroundedAction, now: float) -> DivergentBeliefWarning | None:
+        human = self.belief(self.human, now)
+        robot = self.belief(self.robot, now)
+        if human is None or robot is None:
+            return None
+        mdp = self.mdps.get(self.domain, intention, self.human, self.entities)
+        report = search(mdp, action, human, robot, horizon=self.settings.horizon)
+        if report is None:
+            return None
+        sig = (intention, facts_signature(report)) if report.facts else (intention, FoundBy.UNKNOWN, action.id)
+        if sig in self.warned:
+            return None
+        self.warned.add(sig)
+        return DivergentBeliefWarning(
+            human=self.human, intention=intention, action=action.id, target=action.target,
+            facts=[Divergence(**f.model_dump()) for f in report.facts], found_by=report.found_by.value,
+            text=warning_text(self.domain, report, intention))
