@@ -30,9 +30,10 @@ types:
   box: container
   cookie_box: box
   vessel: object
-  glass: vessel
+  cup: vessel          # what one drinks from (4.4.3: drink_glass); a bottle fills a cup
+  glass: cup
   bottle: vessel
-  mug: vessel
+  mug: cup
   ball: object
   book: object
   keys: object
@@ -43,6 +44,7 @@ attributes:
   isAt:
     observability: fully_observable
     geometric: true
+    phrases: {"*": "the {subject} is no longer at the {believed}"}
   isOn:
     observability: fully_observable
     geometric: true
@@ -61,6 +63,7 @@ attributes:
     observability: partially_observable
     rule: {kind: container_open}
     values: [0, 1]
+    phrases: {"0": "the {subject} is empty", "1": "the {subject} is full"}
   contents:
     observability: partially_observable
     rule: {kind: container_open}
@@ -178,7 +181,7 @@ actions:
     postconditions:
       - [$container, capacity, 1]
   drink:
-    parameters: {agent: human, container: vessel, location: location}
+    parameters: {agent: human, container: cup, location: location}
     target: $container
     observation: hand
     preconditions:
@@ -321,6 +324,15 @@ intentions:
       "hot_day=false,break_time=true": 0.6
       "hot_day=false,break_time=false": 0.3
     relevant: [isAt, hasObject]
+
+# Intention and action inference (thesis 4.2.2-4.2.4). The discount is chosen so that the human
+# MDPs' formula 4.1 reproduces the run of 4.4.4 (0.50 / 0.69 while Greg approaches the table, 0.90
+# / 0.95 once he carries the bottle to the glass); observation tables are tables 4.3 and 4.4.
+recognition:
+  discount: 0.4
+  delta1: 0.5
+  delta2: 0.1
+  sigma: 0.2
 
 methods:
   - task: bring
