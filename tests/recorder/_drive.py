@@ -35,3 +35,24 @@ def wait_until(pred, timeout: float = 15.0) -> bool:
             return True
         time.sleep(0.05)
     return False
+
+
+def rewrite(src, dst, change=None) -> int:
+    """Copy a recording, passing each message through ``change(recorded) -> bytes | None``.
+
+    Returns how many messages were changed (``None`` keeps a message as it is).
+    """
+    from hri.recording import Recording, RecordingWriter
+
+    rec = Recording(src)
+    msgs = list(rec.messages())
+    meta = dict(rec.start_metadata)
+    ns = meta.pop("namespace", "hri")
+    changed = 0
+    with RecordingWriter(dst, ns, metadata=meta) as w:
+        for m in msgs:
+            data = change(m) if change else None
+            if data is not None:
+                changed += 1
+            w.write(m.key, data if data is not None else m.data, m.log_time)
+    return changed
