@@ -92,7 +92,8 @@ SERVICES: tuple[ServiceSpec, ...] = (
         feedback=(
             "clock", "perception/entities", "world/facts", "beliefs/{agent}", "beliefs/{agent}/divergences",
             "intentions/{human}", "actions/detected", "goals/status", "plans/current", "speech", "robot/state",
-            "guide/status", "diagnostics/{service}",
+            "guide/status", "diagnostics/{service}", "goals/requests", "ui/commands",
+            "actions/ground_truth", "perception/events", "intentions/{human}/warnings",
         ),
         barrier=False,
         doc="tablet and dashboard (6.3.2, 10.5, 13.2.2)",
