@@ -215,7 +215,7 @@ class SituationAssessment:
             for k, v in e.attributes.items():
                 if k != "present":
                     raw[(tid, k)] = v
-        self._see_inside = self._inside_views(agents, visible)
+        self._see_inside = self._inside_views(agents, visible, raw)
         perceived, perceived_attrs = self._perception(agents, visible, raw)
         return FactFrame(tick=frame.tick, facts=self._facts(raw, t), perceived=perceived,
                          perceived_attributes=perceived_attrs)
@@ -460,7 +460,8 @@ class SituationAssessment:
                 seen[aid].add(agents[aid].room)
         return seen
 
-    def _inside_views(self, agents: dict[str, AgentState], visible: dict[str, set[str]]) -> dict[str, set[str]]:
+    def _inside_views(self, agents: dict[str, AgentState], visible: dict[str, set[str]],
+                      raw: dict[tuple[str, str], Value]) -> dict[str, set[str]]:
         """Containers whose inside each agent sees: visible, and open with a clear ray to the inner
         floor (an opaque basket seen from afar at a grazing angle hides its contents), or not opaque."""
         starts: list[Vec] = []
@@ -480,7 +481,7 @@ class SituationAssessment:
                     ends.append(floor)
                     jobs.append((aid, eid))
         for (aid, eid), hit in zip(jobs, self.scene.cast(starts, ends)):
-            if hit is None:
+            if hit is None or (hit != eid and raw.get((hit, "isIn")) == eid):
                 out[aid].add(eid)
         return out
 
@@ -501,13 +502,19 @@ class SituationAssessment:
                 if _dist(near, shoulder) > a.model.reach:
                     continue
                 top = (b.position[0], b.position[1], b.top - 0.01)
+                above = (top[0], top[1], top[2] + 0.25)
+                first = len(starts)
                 for p in (b.position, top):
                     starts.append(_offset(shoulder, p, AGENT_OFFSET))
                     ends.append(_beyond(shoulder, p, 0.02))
-                jobs.append((aid, b.id, len(starts) - 2))
+                starts += [_offset(shoulder, above, AGENT_OFFSET), above]  # over the rim, then down
+                ends += [above, _beyond(above, top, 0.02)]
+                jobs.append((aid, b.id, first))
         hits = self.scene.cast(starts, ends)
         for aid, tid, first in jobs:
-            if any(h is None or h == tid for h in hits[first:first + 2]):
+            direct = any(h is None or h == tid for h in hits[first:first + 2])
+            over = hits[first + 2] is None and hits[first + 3] in (None, tid)
+            if direct or over:
                 result[aid].add(tid)
         return result
 

@@ -1,0 +1,103 @@
+"""The fact Database (thesis 2.3): intervals, past models, histories, restart, selector errors."""
+
+from __future__ import annotations
+
+import sqlite3
+
+import pytest
+
+from hri.bus import FakeBus
+from schemas.facts import Fact
+from services.belief_management.beliefs import BeliefManager
+from services.belief_management.database import FactDatabase, SelectorError, parse_selector
+
+
+def fact(s, p, v, model="sally", since=0.0):
+    return Fact(subject=s, predicate=p, value=v, model=model, since=since)
+
+
+def test_intervals_past_model_and_history(tmp_path):
+    with FactDatabase(tmp_path / "f.sqlite") as db:
+        db.apply([("sally", ("ball", "isIn"), fact("ball", "isIn", "basket"))], 0.0, present={"sally": True})
+        db.apply([("sally", ("ball", "isIn"), fact("ball", "isIn", "box", since=5.0))], 5.0)
+        db.apply([("sally", ("ball", "isIn"), None)], 9.0)
+        assert db.current("sally") == []
+        assert [f.value for f in db.at("sally", 2.0)] == ["basket"]
+        assert [f.value for f in db.at("sally", 5.0)] == ["box"]
+        assert db.at("sally", 9.5) == []
+        hist = db.history("sally", "ball", "isIn")
+        assert [(f.value, f.since, f.until) for f in hist] == [("basket", 0.0, 5.0), ("box", 5.0, 9.0)]
+        assert db.agents() == ["sally"] and db.last_stamp() == 9.0
+        assert sqlite3.connect(tmp_path / "f.sqlite").execute("PRAGMA journal_mode").fetchone()[0] == "wal"
+
+
+def test_values_keep_their_type(tmp_path):
+    with FactDatabase(tmp_path / "f.sqlite") as db:
+        db.apply([("robot", ("box", "isOpen"), fact("box", "isOpen", False, "robot")),
+                  ("robot", ("box", "capacity"), fact("box", "capacity", 1.0, "robot"))], 0.0)
+        got = {f.predicate: f.value for f in db.current("robot")}
+        assert got["isOpen"] is False and got["capacity"] == 1.0 and isinstance(got["capacity"], float)
+
+
+def test_restart_reloads_models(tmp_path):
+    path = tmp_path / "f.sqlite"
+    bm = BeliefManager(robot="robot")
+    bm.add_agent("sally")
+    bm.set("sally", "ball", "isIn", "basket", 1.0)
+    bm.set("robot", "ball", "isIn", "box", 2.0)
+    with FactDatabase(path) as db:
+        db.apply(bm.take_changes(), 2.0, present={"sally": False, "robot": True})
+    with FactDatabase(path) as db:
+        again = BeliefManager(robot="robot")
+        again.restore(db.load(), db.presence())
+    assert again.models["sally"][("ball", "isIn")].value == "basket"
+    assert again.models["robot"][("ball", "isIn")].value == "box"
+    assert again.present["sally"] is False and again.initialised
+
+
+@pytest.mark.parametrize("key, params, kind", [
+    ("hri/db/agents", {}, "agents"),
+    ("hri/db/model/sally", {}, "model"),
+    ("db/model/sally", {"at": "12.5"}, "model"),
+    ("hri/db/history/sally/ball/isIn", {}, "history"),
+])
+def test_selector_grammar(key, params, kind):
+    q = parse_selector(key, params)
+    assert q.kind == kind
+    if "at" in params:
+        assert q.at == 12.5
+
+
+@pytest.mark.parametrize("key, params, words", [
+    ("hri/db/model", {}, "db/model/AGENT"),
+    ("hri/db/model/sally/extra", {}, "db/model/AGENT"),
+    ("hri/db/model/sally", {"at": "soon"}, "not a time"),
+    ("hri/db/model/sally", {"at": "-1"}, ">= 0"),
+    ("hri/db/model/sally", {"at": "nan"}, "finite"),
+    ("hri/db/history/sally/ball", {}, "PREDICATE"),
+    ("hri/db/**", {}, "wildcards"),
+    ("hri/db/facts/sally", {}, "unknown query"),
+    ("hri/db/agents", {"at": "1"}, "unknown parameter"),
+])
+def test_bad_selectors_say_what_is_wrong(key, params, words):
+    with pytest.raises(SelectorError, match=words.replace("*", r"\*").replace("?", r"\?")):
+        parse_selector(key, params)
+
+
+def test_queryable_answers_errors_not_silence(tmp_path, monkeypatch):
+    """Through the service adapter on a FakeBus: unknown agent and malformed selectors get error replies."""
+    from hri.settings import load
+    from services.belief_management.adapter import BeliefManagementService
+
+    svc = BeliefManagementService(load(data_dir=tmp_path, scenario="sally_anne"))
+    svc.setup(FakeBus("belief_management"))
+    client = FakeBus("client", network=svc.bus.network)
+    (r,) = client.get("db/agents")
+    assert r.ok and "sally" not in r.message.agents  # nothing recorded yet
+    (r,) = client.get("db/model/nobody")
+    assert not r.ok and "unknown agent 'nobody'" in r.error
+    (r,) = client.get("db/model/robot?at=yesterday")
+    assert not r.ok and "not a time" in r.error
+    (r,) = client.get("db/frobnicate")
+    assert not r.ok and "unknown query" in r.error
+    svc.terminate()
