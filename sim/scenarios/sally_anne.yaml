@@ -7,14 +7,14 @@ domain: household
 world: sally_anne
 seed: 1
 rate_hz: 20
-duration: 45
+duration: 60
 agents:
   robot:
     id: robot
     start: {position: [3.0, 0.4], yaw: 1.5708}
   humans:
     - id: sally
-      start: {position: [1.8, 3.6], yaw: 0.0}
+      start: {position: [2.2, 2.0], yaw: 0.8}
     - id: anne
       start: {position: [4.4, 3.8], yaw: 3.1416}
 timeline:
@@ -22,19 +22,20 @@ timeline:
   - {agent: sally, do: take, object: ball}
   - {agent: sally, do: walk_to, target: basket_corner, action: move}
   - {agent: sally, do: put_in, object: ball, target: basket}
-  - {do: label, label: sally_leaves, at: 9.0}
+  - {do: label, label: sally_leaves}
   - {agent: sally, do: leave}
-  - {agent: anne, do: walk_to, target: basket_corner, at: 15.0, action: move}
+  - {do: label, label: sally_away}
+  - {agent: anne, do: walk_to, target: basket_corner, at: 22.0, action: move}
   - {agent: anne, do: take, object: ball}
   - {agent: anne, do: walk_to, target: box_corner, action: move}
   - {agent: anne, do: open, target: box}
   - {agent: anne, do: put_in, object: ball, target: box}
   - {agent: anne, do: close, target: box}
   - {agent: anne, do: walk_to, target: table, action: move}
-  - {agent: sally, do: come_back, at: 34.0}
+  - {agent: sally, do: come_back, at: 50.0}
   - {agent: sally, do: walk_to, target: table, action: move}
   - {agent: sally, do: look_at, target: table}
-  - {do: label, label: t_question, at: 41.0}
+  - {do: label, label: t_question}
 expect:
-  - within: 40.0
+  - within: 50.0
     action_detected: {agent: anne, action: put_in, target: box, ground_truth: true}

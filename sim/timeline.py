@@ -1,0 +1,370 @@
+"""The scenario timeline: what each human does, turned into smooth motion and told events.
+
+Steps of one human run in order; ``at`` delays a start. Steps without an agent (``label``,
+``set_context``) happen once every step written before them has finished (and not before
+``at``), so a label names the moment a sequence of activities is over. Manipulation steps walk
+to a spot from which the target is within reach first. A step with ``action:`` (or the natural
+domain action of take / place / put_in / open / close / leave / come_back) tells the action
+as ground truth when it completes, its postconditions grounded with :mod:`hri.logic` (3.2.1).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import TYPE_CHECKING
+
+from schemas.scenario import Step
+
+from .agents import Human
+from .geometry import dist2, yaw_to
+from .state import SimError
+
+if TYPE_CHECKING:
+    from .core import Simulator
+
+NATURAL_ACTION = {
+    "take": "take", "place": "place", "put_in": "put_in", "open": "open", "close": "close",
+    "leave": "leave", "come_back": "enter",
+}
+"""Domain action a step kind performs when the step names none."""
+
+
+class StepState(Enum):
+    """Lifecycle of a timeline step."""
+
+    PENDING = "pending"
+    """Waiting for its agent's previous step, for ``at``, or (agentless) for every earlier step."""
+    RUNNING = "running"
+    """Its motion is being played."""
+    DONE = "done"
+    """Completed."""
+    FAILED = "failed"
+    """Could not be done; a problem was reported."""
+
+
+@dataclass
+class StepRun:
+    index: int
+    step: Step
+    state: StepState = StepState.PENDING
+    motion: Iterator[None] | None = None
+    started: float | None = None
+    ended: float | None = None
+    binding: dict[str, str] = field(default_factory=dict)
+    error: str = ""
+
+
+class Timeline:
+    """Plays the steps of a scenario on a :class:`~sim.core.Simulator`."""
+
+    def __init__(self, sim: "Simulator", steps: list[Step]) -> None:
+        self.sim = sim
+        self.runs = [StepRun(i, s) for i, s in enumerate(steps)]
+        self.by_agent: dict[str | None, list[StepRun]] = {}
+        for r in self.runs:
+            self.by_agent.setdefault(r.step.agent, []).append(r)
+
+    @property
+    def finished(self) -> bool:
+        return all(r.state in (StepState.DONE, StepState.FAILED) for r in self.runs)
+
+    def advance(self, t: float) -> None:
+        """Start what may start at time ``t`` and advance every running step by one tick."""
+        for i, run in enumerate(self.runs):
+            if run.state is not StepState.PENDING:
+                continue
+            if run.step.at is not None and t + 1e-9 < run.step.at:
+                continue
+            if run.step.agent is None:
+                if all(r.state in (StepState.DONE, StepState.FAILED) for r in self.runs[:i]):
+                    self._start(run, t)
+                continue
+            queue = self.by_agent[run.step.agent]
+            k = queue.index(run)
+            if k == 0 or queue[k - 1].state in (StepState.DONE, StepState.FAILED):
+                self._start(run, t)
+        for run in self.runs:
+            if run.state is StepState.RUNNING:
+                self._tick(run, t)
+
+    def _start(self, run: StepRun, t: float) -> None:
+        run.state = StepState.RUNNING
+        run.started = t
+        try:
+            run.motion = self._motion(run)
+        except SimError as exc:
+            self._fail(run, t, str(exc))
+
+    def _tick(self, run: StepRun, t: float) -> None:
+        assert run.motion is not None
+        try:
+            next(run.motion)
+        except StopIteration:
+            run.state = StepState.DONE
+            run.ended = t
+            self._completed(run, t)
+        except SimError as exc:
+            self._fail(run, t, str(exc))
+
+    def _fail(self, run: StepRun, t: float, reason: str) -> None:
+        run.state = StepState.FAILED
+        run.ended = t
+        run.error = reason
+        who = f"{run.step.agent} " if run.step.agent else ""
+        self.sim.problem(f"timeline[{run.index}] ({who}{run.step.do}) failed at t={t:.2f}s: {reason}")
+
+    def _completed(self, run: StepRun, t: float) -> None:
+        step = run.step
+        action = step.action or NATURAL_ACTION.get(step.do)
+        if action is None or step.agent is None or action not in self.sim.domain.actions:
+            return
+        self.sim.tell_action(run, action, t)
+
+    # -- step kinds -------------------------------------------------------------------------
+    def _motion(self, run: StepRun) -> Iterator[None]:
+        step = run.step
+        sim = self.sim
+        if step.do == "label":
+            sim.event("label", label=step.label)
+            return iter(())
+        if step.do == "set_context":
+            for name, value in (step.context or {}).items():
+                sim.event("context", name=name, value=value)
+            return iter(())
+        assert step.agent is not None
+        agent = sim.state.agents[step.agent]
+        if isinstance(agent, Human) and not agent.present and step.do not in ("come_back", "wait", "label"):
+            raise SimError(f"{agent.id} is outside the rooms; add a come_back step first")
+        target = step.target or step.object
+        for ref in (step.target, step.object):
+            if ref is not None and not sim.state.known(ref):
+                raise SimError(f"unknown entity '{ref}'")
+        fn = getattr(self, f"_do_{step.do}")
+        return fn(run, agent, target)
+
+    def _walk_near(self, agent, target: str, *, reach: bool = True) -> Iterator[None]:
+        dt = self.sim.dt
+        goal, face = self.sim.state.approach(agent, target, reach=reach)
+        if dist2(goal, agent.xy) > 0.02:
+            agent.look_target = None
+            yield from agent.walk(self.sim.state.path(agent, goal), dt)
+        yield from agent.turn_to(face, dt)
+
+    def _do_walk_to(self, run, agent, target) -> Iterator[None]:
+        reach = target not in self.sim.state.locations
+        yield from self._walk_near(agent, target, reach=reach)
+
+    def _do_turn_to(self, run, agent, target) -> Iterator[None]:
+        p = self.sim.state.point_of(target)
+        yield from agent.turn_to(yaw_to(agent.xy, p), self.sim.dt)
+
+    def _do_look_at(self, run, agent, target) -> Iterator[None]:
+        dt = self.sim.dt
+        p = self.sim.state.point_of(target)
+        if abs(math.remainder(yaw_to(agent.xy, p) - agent.yaw, 2 * math.pi)) > 1.2:
+            yield from agent.turn_to(yaw_to(agent.xy, p), dt)
+        agent.look_target = target
+        yield from agent.wait(run.step.duration if run.step.duration is not None else 0.6, dt)
+
+    def _do_reach(self, run, agent, target) -> Iterator[None]:
+        yield from self._walk_near(agent, target)
+        p = self.sim.state.point_of(target)
+        if not agent.can_reach(p, 0.1):
+            raise SimError(f"{target} is out of {agent.id}'s reach")
+        agent.look_target = target
+        yield from agent.move_hand(p, self.sim.dt)
+
+    def _do_retract(self, run, agent, target) -> Iterator[None]:
+        yield from agent.retract(self.sim.dt)
+
+    def _do_take(self, run, agent, target) -> Iterator[None]:
+        st = self.sim.state
+        oid = run.step.object or run.step.target
+        if oid not in st.objects:
+            raise SimError(f"'{oid}' is not a movable object")
+        if agent.holding is not None:
+            raise SimError(f"{agent.id} already holds {agent.holding}")
+        obj = st.objects[oid]
+        if obj.relation == "in" and obj.parent is not None and not st.open.get(obj.parent, True):
+            raise SimError(f"{oid} is inside {obj.parent}, which is closed")
+        run.binding["location"] = st.entity_location(oid) or ""
+        if obj.relation == "in" and obj.parent:
+            run.binding["container"] = obj.parent
+        yield from self._walk_near(agent, oid)
+        run.binding["location"] = st.location_of(agent.xy) or run.binding["location"]
+        agent.look_target = oid
+        yield from agent.move_hand(st.point_of(oid), self.sim.dt)
+        if not agent.can_reach(st.point_of(oid), 0.1):
+            raise SimError(f"{oid} is out of {agent.id}'s reach")
+        holder = obj.parent if obj.relation == "held" else None
+        if holder is not None:
+            run.binding["giver"] = holder
+        st.attach(oid, agent)
+        self.sim.touch(agent.id, oid)
+        yield from agent.retract(self.sim.dt)
+        agent.look_target = None
+
+    def _do_place(self, run, agent, target) -> Iterator[None]:
+        st = self.sim.state
+        oid = run.step.object
+        if oid is None:
+            oid = agent.holding
+        if oid is None or agent.holding != oid:
+            raise SimError(f"{agent.id} does not hold {oid or 'anything'}")
+        where = run.step.target
+        if where is None:
+            raise SimError("place needs a target (a surface or a location)")
+        support = where
+        if where in st.locations:
+            loc = st.locations[where]
+            support = loc.furniture if loc.furniture in st.furniture else None
+        if support is not None and support not in st.furniture and support not in st.objects:
+            raise SimError(f"cannot place on '{support}'")
+        yield from self._walk_near(agent, support or where, reach=support is not None)
+        radius = st._radius(oid)
+        hz = st.half_height(oid)
+        if support is None:
+            loc = st.locations[where]
+            spot = st.free_spot(None, agent.xy, radius, oid, around=(loc.position[0], loc.position[1]))
+            z, relation = hz, "floor"
+        else:
+            spot = st.free_spot(support, agent.hand[:2], radius, oid)
+            z, relation = st._top(support) + hz, "on"
+        goal = (spot[0], spot[1], z)
+        if not agent.can_reach(goal, 0.15):
+            raise SimError(f"the spot on {support or where} is out of {agent.id}'s reach")
+        agent.look_target = support or where
+        yield from agent.move_hand((goal[0], goal[1], goal[2] + 0.02), self.sim.dt)
+        st.put(oid, goal, relation, support)
+        run.binding.update(object=oid, location=st.location_of(goal) or where)
+        yield from agent.retract(self.sim.dt)
+        agent.look_target = None
+
+    def _do_put_in(self, run, agent, target) -> Iterator[None]:
+        st = self.sim.state
+        oid = run.step.object or agent.holding
+        container = run.step.target
+        if container is None or container not in st.open:
+            raise SimError(f"'{container}' is not a container")
+        if oid is None or agent.holding != oid:
+            raise SimError(f"{agent.id} does not hold {oid or 'anything'}")
+        yield from self._walk_near(agent, container)
+        if not st.open[container]:
+            raise SimError(f"{container} is closed")
+        inside = st.inside_point(container, oid)
+        above = (inside[0], inside[1], st._top(container) + st.half_height(oid) + 0.03)
+        agent.look_target = container
+        yield from agent.move_hand(above, self.sim.dt)
+        st.put(oid, inside, "in", container)
+        run.binding.update(object=oid, container=container, location=st.entity_location(container) or "")
+        yield from agent.retract(self.sim.dt)
+        agent.look_target = None
+
+    def _open_close(self, run, agent, target, value: bool) -> Iterator[None]:
+        st = self.sim.state
+        if target not in st.open:
+            raise SimError(f"'{target}' is not a container")
+        spec = st.objects_spec.get(target) or st.furniture.get(target)
+        if not getattr(spec, "openable", False):
+            raise SimError(f"{target} cannot be opened or closed")
+        yield from self._walk_near(agent, target)
+        agent.look_target = target
+        c = st.point_of(target)
+        top = (c[0], c[1], st._top(target) + 0.02)
+        yield from agent.move_hand(top, self.sim.dt)
+        st.open[target] = value
+        st.scene.set_open(target, value)
+        self.sim.touch(agent.id, target)
+        run.binding.update(container=target, location=st.entity_location(target) or "")
+        yield from agent.retract(self.sim.dt)
+        agent.look_target = None
+
+    def _do_open(self, run, agent, target) -> Iterator[None]:
+        return self._open_close(run, agent, target, True)
+
+    def _do_close(self, run, agent, target) -> Iterator[None]:
+        return self._open_close(run, agent, target, False)
+
+    def _exit_points(self, agent) -> tuple[tuple[float, float], tuple[float, float], str | None]:
+        """(door, outside point, room) for the room the agent is in or last was in."""
+        st = self.sim.state
+        room_id = st.room_of(agent.xy) or getattr(agent, "last_room", None)
+        room = st.rooms.get(room_id) if room_id else (st.world.rooms[0] if st.world.rooms else None)
+        if room is None:
+            return agent.xy, (agent.xy[0] - 3.0, agent.xy[1]), None
+        poly = room.polygon
+        cx, cy = sum(p[0] for p in poly) / len(poly), sum(p[1] for p in poly) / len(poly)
+        door = tuple(room.door) if room.door else min(((p[0], p[1]) for p in poly), key=lambda p: dist2(p, agent.xy))
+        dx, dy = door[0] - cx, door[1] - cy
+        n = math.hypot(dx, dy) or 1.0
+        outside = (door[0] + dx / n * 1.5, door[1] + dy / n * 1.5)
+        inside = (door[0] - dx / n * 0.6, door[1] - dy / n * 0.6)
+        agent.door_inside = inside
+        return inside, outside, room.id
+
+    def _do_leave(self, run, agent, target) -> Iterator[None]:
+        inside, outside, room = self._exit_points(agent)
+        agent.last_room = room
+        run.binding["room"] = room or ""
+        agent.look_target = None
+        yield from agent.walk(self.sim.state.path(agent, inside), self.sim.dt)
+        yield from agent.walk([outside], self.sim.dt)
+        agent.present = False
+
+    def _do_come_back(self, run, agent, target) -> Iterator[None]:
+        inside, outside, room = self._exit_points(agent)
+        run.binding["room"] = room or ""
+        agent.x, agent.y = outside
+        agent.yaw = yaw_to(outside, inside)
+        agent.present = True
+        yield from agent.walk([inside], self.sim.dt)
+        if target is not None:
+            yield from self._walk_near(agent, target, reach=target not in self.sim.state.locations)
+
+    def _do_say(self, run, agent, target) -> Iterator[None]:
+        text = run.step.text or ""
+        self.sim.event("speech", agent=agent.id, text=text, target=target)
+        seconds = run.step.duration if run.step.duration is not None else max(1.0, 0.3 * len(text.split()))
+        yield from agent.wait(seconds, self.sim.dt)
+
+    def _do_wait(self, run, agent, target) -> Iterator[None]:
+        yield from agent.wait(run.step.duration if run.step.duration is not None else 1.0, self.sim.dt)
+
+    def _do_act(self, run, agent, target) -> Iterator[None]:
+        """A domain action with a gesture: reach its target, then tell it (e.g. fill, drink, give)."""
+        st = self.sim.state
+        action = run.step.action
+        if action is None:
+            raise SimError("an 'act' step needs action: NAME")
+        if action not in self.sim.domain.actions:
+            raise SimError(f"unknown action '{action}'")
+        if target is not None:
+            if action == "give" and target in st.humans:
+                yield from self._walk_near(agent, target)
+                receiver = st.humans[target]
+                mid = tuple((a + b) / 2 for a, b in zip(agent.shoulder(), receiver.shoulder()))
+                yield from agent.move_hand((mid[0], mid[1], 1.0), self.sim.dt)
+                if agent.holding is None:
+                    raise SimError(f"{agent.id} holds nothing to give")
+                run.binding.update(object=agent.holding, receiver=target)
+                receiver.hand = agent.hand
+                st.attach(agent.holding, receiver)
+                yield from agent.retract(self.sim.dt)
+                return
+            if action == "throw" and target in st.open:
+                yield from self._do_put_in(run, agent, target)
+                return
+            yield from self._walk_near(agent, target)
+            agent.look_target = target
+            p = st.point_of(target)
+            yield from agent.move_hand((p[0], p[1], p[2] + 0.05), self.sim.dt)
+            self.sim.touch(agent.id, target)
+            if action == "drink":
+                yield from agent.move_hand(agent.head_position(), self.sim.dt)
+            yield from agent.retract(self.sim.dt)
+            agent.look_target = None
+        else:
+            yield from agent.wait(run.step.duration if run.step.duration is not None else 1.0, self.sim.dt)
