@@ -37,7 +37,7 @@ def wait_until(pred, timeout: float = 15.0) -> bool:
     return False
 
 
-def rewrite(src, dst, change=None) -> int:
+def rewrite(src, dst, change=None, chunk_size: int = 256 * 1024) -> int:
     """Copy a recording, passing each message through ``change(recorded) -> bytes | None``.
 
     Returns how many messages were changed (``None`` keeps a message as it is).
@@ -49,7 +49,7 @@ def rewrite(src, dst, change=None) -> int:
     meta = dict(rec.start_metadata)
     ns = meta.pop("namespace", "hri")
     changed = 0
-    with RecordingWriter(dst, ns, metadata=meta) as w:
+    with RecordingWriter(dst, ns, metadata=meta, chunk_size=chunk_size) as w:
         for m in msgs:
             data = change(m) if change else None
             if data is not None:
