@@ -1,10 +1,164 @@
-"""Bus adapter of `sim`. Skeleton until its issue lands: wired, validated, acking ticks."""
+"""Bus adapter of `sim`: runs :class:`sim.core.Simulator` and publishes what each tick produced.
 
-from services._skeleton import SkeletonService
+Thesis 3.3 and 5.2.2.1: the simulator stands in for the robot, the humans and perception.
+
+* Input: ``robot/commands`` (queued; they take effect at the next tick, ``stop`` first).
+* Per tick, in this order: ``perception/entities``, ``perception/events``,
+  ``actions/ground_truth``, ``robot/state``, diagnostics for timeline problems, then ``clock``
+  (which closes the tick).
+* Lockstep (``HRI_TIME_MODE=lockstep``): before tick 0 wait until every participant is alive
+  (``HRI_PARTICIPANTS``, a comma list set by the launcher / runner, else every barrier service
+  alive), plus the observers named by ``HRI_SIM_WAIT_FOR`` (e.g. the scenario runner, the
+  recorder) so nobody misses tick 0; after each clock wait for every participant's ack
+  (:class:`hri.service.Barrier`). A participant that does not ack within ``ack_timeout`` is
+  reported and dropped. After the last tick (``finished=True``) the process exits.
+* Real time (``hri up``): ticks are paced by the wall clock and nobody is waited for; after the
+  scenario ends the simulation keeps ticking with idle humans.
+
+Seed: ``HRI_SEED`` when non-zero, else the scenario's ``seed``. Rate: ``HRI_SIM_RATE_HZ``, else
+the scenario's ``rate_hz`` (default 20 Hz of simulated time).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+import threading
+import time
+
+from hri import dataflow
+from hri.service import Barrier, Service
+from schemas.enums import Severity
+from schemas.perception import Clock
+from schemas.robot import RobotCommand
+from sim.core import Simulator, TickOutput
+from sim.loader import ScenarioError, load_scenario
+
+log = logging.getLogger("sim")
 
 
-class SimService(SkeletonService):
+def env_list(name: str) -> list[str] | None:
+    raw = os.environ.get(name)
+    if raw is None:
+        return None
+    return [x.strip() for x in raw.split(",") if x.strip()]
+
+
+class SimService(Service):
     name = "sim"
+
+    def __init__(self, settings) -> None:
+        super().__init__(settings)
+        self.sim: Simulator | None = None
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._thread: threading.Thread | None = None
+        self.exit_when_done = True
+
+    def setup(self, bus) -> None:
+        super().setup(bus)
+        try:
+            loaded = load_scenario(self.settings.scenario)
+        except ScenarioError as exc:
+            log.error("%s", exc)
+            bus.diagnose(str(exc), severity=Severity.ERROR)
+            raise SystemExit(2) from None
+        seed = self.settings.seed or None
+        rate = float(os.environ["HRI_SIM_RATE_HZ"]) if os.environ.get("HRI_SIM_RATE_HZ") else None
+        self.sim = Simulator(loaded, seed=seed, rate_hz=rate)
+        self.barrier = Barrier(bus)
+        bus.subscribe("robot/commands", self._on_command)
+        self._thread = threading.Thread(target=self._run, name="sim-loop", daemon=True)
+        self._thread.start()
+
+    def _on_command(self, cmd: RobotCommand, _) -> None:
+        with self._lock:
+            assert self.sim is not None
+            self.sim.command(cmd)
+
+    # -- loop -------------------------------------------------------------------------------
+    def _participants(self) -> set[str]:
+        names = env_list("HRI_PARTICIPANTS")
+        if names is not None:
+            return {n for n in names if n != self.name}
+        alive = self.bus.alive_services(timeout=1.0)
+        return {n for n in alive if n in dataflow.BY_NAME and dataflow.spec(n).barrier}
+
+    def _wait_alive(self, names: set[str]) -> bool:
+        last_log = 0.0
+        while not self._stop.is_set():
+            alive = self.bus.alive_services(timeout=0.5)
+            missing = names - alive
+            if not missing:
+                return True
+            now = time.monotonic()
+            if now - last_log > 5.0:
+                log.info("sim waiting for %s", ", ".join(sorted(missing)))
+                last_log = now
+            time.sleep(0.05)
+        return False
+
+    def _run(self) -> None:
+        try:
+            lockstep = self.settings.time_mode == "lockstep"
+            parts = self._participants() if lockstep else set()
+            wait_for = set(env_list("HRI_SIM_WAIT_FOR") or [])
+            if not self._wait_alive(parts | wait_for):
+                return
+            log.info("sim starting '%s' (%s, %d ticks at %.1f Hz, participants: %s)", self.sim.scenario.name,
+                     self.settings.time_mode, self.sim.n_ticks, 1 / self.sim.dt, ", ".join(sorted(parts)) or "none")
+            start = time.monotonic()
+            while not self._stop.is_set():
+                with self._lock:
+                    out = self.sim.step()
+                self._publish(out, sorted(parts), lockstep)
+                if lockstep:
+                    late = self.barrier.wait(out.tick, parts, self.settings.ack_timeout)
+                    if late:
+                        msg = (f"no ack of tick {out.tick} within {self.settings.ack_timeout}s from "
+                               f"{', '.join(sorted(late))}; continuing without them")
+                        log.error(msg)
+                        self.bus.diagnose(msg, severity=Severity.ERROR)
+                        parts -= late
+                    if out.finished:
+                        break
+                else:
+                    due = start + (out.tick + 1) * self.sim.dt
+                    delay = due - time.monotonic()
+                    if delay > 0:
+                        self._stop.wait(delay)
+            if lockstep and self.exit_when_done and not self._stop.is_set():
+                log.info("sim finished '%s' after %d ticks", self.sim.scenario.name, self.sim.tick)
+                os.kill(os.getpid(), signal.SIGTERM)
+        except Exception as exc:  # report, never die silently
+            log.exception("sim loop failed")
+            self.bus.diagnose(f"sim loop failed: {exc}", severity=Severity.ERROR)
+            if self.settings.time_mode == "lockstep":
+                os.kill(os.getpid(), signal.SIGTERM)
+
+    def _publish(self, out: TickOutput, participants: list[str], lockstep: bool) -> None:
+        bus, t = self.bus, out.time
+        bus.publish("perception/entities", out.frame, stamp=t)
+        for e in out.events:
+            bus.publish("perception/events", e, stamp=t)
+        for a in out.actions:
+            bus.publish("actions/ground_truth", a, stamp=t)
+        for s in out.robot_states:
+            bus.publish("robot/state", s, stamp=t)
+        for p in out.problems:
+            bus.diagnose(p, severity=Severity.ERROR)
+        clock = Clock(tick=out.tick, time=t, dt=self.sim.dt, mode="lockstep" if lockstep else "realtime",
+                      scenario=self.sim.scenario.name, finished=out.finished,
+                      participants=participants if lockstep else [])
+        bus.publish("clock", clock, stamp=t)
+
+    def terminate(self) -> None:
+        self._stop.set()
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join(timeout=5)
+        if self.sim is not None:
+            self.sim.close()
 
 
 SERVICE = SimService
