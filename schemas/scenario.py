@@ -146,6 +146,9 @@ class Scenario(Strict):
     expect: list[Expectation] = Field(default_factory=list)
     belief_source: Annotated[str, Field(description="Whose belief the intention graphs use: 'human' or 'robot'.")] = "human"
     ground_truth_actions: bool = Field(default=True, description="Belief management applies timeline actions (test mode).")
+    intentions: list[str] | None = Field(
+        default=None, description="Intentions of the domain the Intention Graphs consider (default: all of them)."
+    )
 
     @model_validator(mode="after")
     def _agents_known(self) -> "Scenario":

@@ -63,7 +63,7 @@ class IntentionRecognitionService(Service):
             if h.monitored:
                 self.recognizers[h.id] = HumanRecognizer(
                     domain, entities, h.id, self.tracker, mdps, robot=sc.agents.robot.id,
-                    belief_source=sc.belief_source, location_radius=radius)
+                    belief_source=sc.belief_source, location_radius=radius, intentions=sc.intentions)
 
     # -- handlers -----------------------------------------------------------------------------
     def _on_belief(self, msg, where) -> None:

@@ -73,7 +73,8 @@ class HumanRecognizer:
 
     def __init__(self, domain: Domain, entities: Mapping[str, list[str]], human: str, tracker: PoseTracker,
                  mdps: MDPCache | None = None, *, robot: str = "robot", belief_source: str = "human",
-                 use_intentions: bool = True, location_radius: Mapping[str, float] | None = None) -> None:
+                 use_intentions: bool = True, location_radius: Mapping[str, float] | None = None,
+                 intentions: list[str] | None = None) -> None:
         if belief_source not in ("human", "robot"):
             raise ValueError(f"belief_source must be 'human' or 'robot', got '{belief_source}'")
         self.domain = domain
@@ -90,7 +91,12 @@ class HumanRecognizer:
         self.present = True
         self.pending: list[Pending] = []
         self.ctx_nodes = contexts_of(domain)
-        self.int_nodes = intention_nodes(domain) if self.use_intentions else []
+        unknown = sorted(set(intentions or ()) - set(domain.intentions))
+        if unknown:
+            raise ValueError(f"unknown intention(s) {unknown}; the domain '{domain.name}' has {sorted(domain.intentions)}")
+        self.int_nodes = [n for n in intention_nodes(domain) if intentions is None or n.name in intentions] \
+            if self.use_intentions else []
+        self.use_intentions = bool(self.int_nodes)
         self.graph: IntentionGraph | None = None
         self.graph_key: tuple | None = None
         self.graph_builds = 0

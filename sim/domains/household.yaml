@@ -180,6 +180,7 @@ actions:
       - {neq: [$container, $source]}
     postconditions:
       - [$container, capacity, 1]
+      - [$source, capacity, 0]      # capacity is 0 / 1 (4.4.1): a bottle holds one glass of water
   drink:
     parameters: {agent: human, container: cup, location: location}
     target: $container
@@ -331,7 +332,7 @@ intentions:
 recognition:
   discount: 0.4
   delta1: 0.5
-  delta2: 0.1
+  delta2: 0.25
   sigma: 0.2
 
 methods:

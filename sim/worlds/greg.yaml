@@ -46,4 +46,4 @@ objects:
     container: true
     opaque: true
     color: [0.9, 0.1, 0.1, 1]
-    attributes: {capacity: 0}
+    attributes: {capacity: 1}   # full; the intention scenarios empty it while Greg is away (table 4.1)
