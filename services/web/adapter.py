@@ -39,6 +39,8 @@ class WebService(Service):
         self.commander = Commander(bus, context)
         for template in dataflow.spec(self.name).subscribes + dataflow.spec(self.name).feedback:
             bus.subscribe(template, self._on_message)
+        for name in dataflow.NAMES:  # liveliness history reports the alive ones; the rest are down
+            self.bridge.state["health"].setdefault(name, False)
         if hasattr(bus, "watch_alive"):
             bus.watch_alive(self.bridge.set_alive)
         app = create_app(self.bridge, self.commander, context, token=self.token, host=self.settings.web_host)

@@ -144,7 +144,7 @@
     $("health").replaceChildren(...names.map((n) => {
       const a = state.health[n];
       const st = a === true ? "alive" : a === false ? "down" : "unknown";
-      return el("li", { dataset: { service: n, alive: st } }, el("span", { class: `dot ${a ? "ok" : "bad"}` }), ` ${n} `, el("small", { class: "muted" }, st));
+      return el("li", { dataset: { service: n, alive: st } }, el("span", { class: `dot ${a === true ? "ok" : a === false ? "bad" : ""}` }), ` ${n} `, el("small", { class: "muted" }, st));
     }));
   }
 
@@ -171,7 +171,7 @@
         st.nodes.map((n) => el("span", { class: `pill state-${n.state}` }, `${n.task}(${Object.values(n.parameters).join(",")})`)))))) : null;
     const gs = state.guide;
     const guide = gs ? el("p", {}, `guide to ${gs.destination}: ${gs.state}, ${fmt(gs.remaining_m)} m left, follower ${fmt(gs.follower)}`) : null;
-    $("plan").replaceChildren(el("ul", { class: "list" }, goals), plan || el("p", { class: "muted" }, "no plan"), guide);
+    $("plan").replaceChildren(...[el("ul", { class: "list" }, goals), plan || el("p", { class: "muted" }, "no plan"), guide].filter(Boolean));
   }
 
   // -- belief models side by side (3.5) -------------------------------------------------------
@@ -212,7 +212,7 @@
     $("beliefs").replaceChildren(el("table", { class: "beliefs" }, el("thead", {}, head), el("tbody", {}, body)));
     const items = [];
     for (const [a, d] of Object.entries(state.divergences)) {
-      for (const i of d.items) items.push(el("li", { class: "divergence", dataset: { agent: a, subject: i.subject, predicate: i.predicate } },
+      for (const i of d.items) items.push(el("li", { class: "divergence", dataset: { agent: a, subject: i.subject, predicate: i.predicate, value: String(i.agent_value), reference: String(i.reference_value) } },
         el("b", {}, a), `: ${i.subject} ${i.predicate} = ${fmt(i.agent_value)} (${d.reference}: ${fmt(i.reference_value)})`));
     }
     for (const [h, wv] of Object.entries(state.warnings)) {
