@@ -85,6 +85,7 @@ class BeliefManagementService(Service):
                 log.info("stamp %.3f is before the Database's %.3f: a new run; starting from empty models", t, last)
                 self.db.reset()
                 self.core.models = {a: {} for a in self.core.models}
+                self.core.version = {a: v + 1 for a, v in self.core.version.items()}
                 self.core.initialised = False
         actions, self.pending = self.pending, []
         for a in sorted(actions, key=lambda a: (a.ended if a.ended is not None else t, a.action_id)):

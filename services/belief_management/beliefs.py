@@ -78,6 +78,8 @@ class BeliefManager:
     initialised: bool = False
 
     def __post_init__(self) -> None:
+        self.version: dict[str, int] = {}
+        self._div_cache: dict[tuple[str, str], tuple[tuple[int, int], list[Divergence]]] = {}
         self.beliefs = frozenset(belief_predicates(self.domain))
         self.models.setdefault(self.robot, {})
         self.present.setdefault(self.robot, True)
@@ -99,12 +101,14 @@ class BeliefManager:
                  observability=self._observability(predicate), confidence=confidence, since=max(t, 0.0))
         model[(subject, predicate)] = f
         self.changes.append((agent, (subject, predicate), f))
+        self.version[agent] = self.version.get(agent, 0) + 1
         return True
 
     def remove(self, agent: str, key: Key) -> bool:
         if self.models.get(agent, {}).pop(key, None) is None:
             return False
         self.changes.append((agent, key, None))
+        self.version[agent] = self.version.get(agent, 0) + 1
         return True
 
     def take_changes(self) -> list[tuple[str, Key, Fact | None]]:
@@ -236,7 +240,12 @@ class BeliefManager:
 
     def divergences(self, agent: str, reference: str | None = None) -> list[Divergence]:
         """Belief facts where ``agent``'s model differs from the reference (robot's) model."""
-        ref = self.models.get(reference or self.robot, {})
+        reference = reference or self.robot
+        stamp = (self.version.get(agent, 0), self.version.get(reference, 0))
+        cached = self._div_cache.get((agent, reference))
+        if cached is not None and cached[0] == stamp:
+            return cached[1]
+        ref = self.models.get(reference, {})
         mine = self.models.get(agent, {})
         out = []
         for key in sorted(set(ref) | set(mine)):
@@ -246,12 +255,14 @@ class BeliefManager:
             av, rv = (a.value if a else None), (r.value if r else None)
             if a is None or r is None or not _same(av, rv):
                 out.append(Divergence(subject=key[0], predicate=key[1], agent_value=av, reference_value=rv))
+        self._div_cache[(agent, reference)] = (stamp, out)
         return out
 
     def restore(self, models: dict[str, Model], present: dict[str, bool]) -> None:
         """Continue from models loaded from the Database after a restart."""
         for agent, model in models.items():
             self.models[agent] = dict(model)
+            self.version[agent] = self.version.get(agent, 0) + 1
         for agent, here in present.items():
             self.present[agent] = here
         if any(self.models.values()):

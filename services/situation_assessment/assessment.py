@@ -27,6 +27,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from schemas.domain import Domain, DistanceThresholds
 from schemas.enums import DistanceClass, EntityKind, Observability
 from schemas.facts import Fact, FactFrame, Value
@@ -119,6 +121,8 @@ class SituationAssessment:
         self._since: dict[tuple[str, str], Fact] = {}
         self._held: dict[str, str] = {}
         self._see_inside: dict[str, set[str]] = {}
+        self._loc_rooms: dict[str, str | None] = {}
+        self._obs_cache: dict[str, Observability] = {}
         self._observability = {a: attr.observability for a, attr in self.domain.attributes.items()}
         for a in self.agents.values():
             self.scene.add_agent(a.id, a.kind, a.height)
@@ -132,6 +136,22 @@ class SituationAssessment:
             if point_in_polygon((p[0], p[1]), poly):
                 return rid
         return None
+
+    def _room_of_body(self, b: Body) -> str | None:
+        """Room of a body, cached while it does not move."""
+        key = (b.position[0], b.position[1])
+        cached = b.extra.get("room")
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        r = self.room_of(b.position)
+        b.extra["room"] = (key, r)
+        return r
+
+    def _room_of_location(self, lid: str) -> str | None:
+        if lid not in self._loc_rooms:
+            loc = self.locations[lid]
+            self._loc_rooms[lid] = self.room_of((loc.position[0], loc.position[1], 0.0))
+        return self._loc_rooms[lid]
 
     def _agent_model(self, entity: EntityState) -> AgentModel:
         if entity.id not in self.agents:
@@ -228,7 +248,9 @@ class SituationAssessment:
             if old is not None and old.value == v and type(old.value) is type(v):
                 f = old
             else:
-                obs = self._observability.get(base_predicate(p), Observability.FULLY)
+                obs = self._obs_cache.get(p)
+                if obs is None:
+                    obs = self._obs_cache[p] = self._observability.get(base_predicate(p), Observability.FULLY)
                 f = Fact(subject=s, predicate=p, value=v, model="robot", observability=obs, since=max(t, 0.0))
             new_since[(s, p)] = f
             out.append(f)
@@ -312,8 +334,8 @@ class SituationAssessment:
         for b in objects:
             raw[(b.id, "isAt")] = loc_of(b.id)
             if b.kind == "object":
-                room = self.room_of(self.scene.bodies[self._held[b.id]].position) if b.id in self._held and \
-                    self._held[b.id] in self.scene.bodies else self.room_of(b.position)
+                holder = self.scene.bodies.get(self._held.get(b.id, ""))
+                room = self._room_of_body(holder if holder is not None else b)
                 raw[(b.id, "isInRoom")] = room or NONE
         by_surface: dict[str, list[str]] = {}
         for oid, sid in on.items():
@@ -403,36 +425,66 @@ class SituationAssessment:
         return abs(pitch - gaze_pitch) <= a.model.vertical_fov / 2
 
     def _visibility(self, agents: dict[str, AgentState], objects: list[Body]) -> dict[str, set[str]]:
+        """Field of view from the head pose, then occlusion: five rays per target (centre, left and
+        right as seen from the eye, top, bottom), all agents' rays cast in one batch."""
         starts: list[Vec] = []
         ends: list[Vec] = []
         jobs: list[tuple[str, str, int, int]] = []
         seeables = objects + [self.scene.bodies[aid] for aid, a in agents.items() if a.present]
+        m = len(seeables)
+        if m:
+            centre = np.array([b.position for b in seeables], dtype=float)
+            half = np.array([b.half for b in seeables], dtype=float)
+            yaw = np.array([b.yaw for b in seeables], dtype=float)
+            rooms = [self._room_of_body(b) for b in seeables]
+            is_agent = np.array([b.id in agents for b in seeables])
+            heads = np.array([agents[b.id].eye if b.id in agents else b.position for b in seeables], dtype=float)
         for aid, a in agents.items():
-            if not a.present:
+            if not a.present or not m:
                 continue
-            for b in seeables:
-                if b.id == aid:
+            eye = np.array(a.eye, dtype=float)
+            rel = centre[:, :2] - eye[:2]
+            n = np.hypot(rel[:, 0], rel[:, 1])
+            n[n < 1e-9] = 1.0
+            lx, ly = -rel[:, 1] / n, rel[:, 0] / n
+            lat = 0.6 * np.maximum(np.maximum(np.abs(half[:, 0] * (lx * np.cos(yaw) + ly * np.sin(yaw))),
+                                              np.abs(half[:, 1] * (-lx * np.sin(yaw) + ly * np.cos(yaw)))), 0.01)
+            pts = np.repeat(centre[:, None, :], SAMPLES, axis=1)
+            pts[:, 1, 0] += lx * lat
+            pts[:, 1, 1] += ly * lat
+            pts[:, 2, 0] -= lx * lat
+            pts[:, 2, 1] -= ly * lat
+            pts[:, 3, 2] += 0.6 * half[:, 2]
+            pts[:, 4, 2] -= 0.6 * half[:, 2]
+            pts[is_agent, 3] = heads[is_agent]
+            d = pts - eye
+            dist = np.linalg.norm(d, axis=2)
+            gx, gy, gz = a.gaze
+            gyaw, gpitch = math.atan2(gy, gx), math.atan2(gz, math.hypot(gx, gy))
+            h = np.arctan2(d[..., 1], d[..., 0]) - gyaw
+            h = np.abs(np.arctan2(np.sin(h), np.cos(h)))
+            pitch = np.abs(np.arctan2(d[..., 2], np.hypot(d[..., 0], d[..., 1])) - gpitch)
+            ok = (dist <= self.params.view_range) & (((h <= a.model.fov / 2) & (pitch <= a.model.vertical_fov / 2))
+                                                     | (dist < 0.3))
+            for i, b in enumerate(seeables):
+                if b.id == aid or not ok[i].any():
                     continue
-                if self.rooms and b.kind in ("object", "furniture"):
-                    r = self.room_of(b.position)
-                    if r is not None and r != a.room and b.id not in self._held:
-                        continue
-                pts = self.scene.sample_points(b.id, a.eye)
-                if b.id in agents:
-                    pts[3] = agents[b.id].eye
-                pts = [p for p in pts if self._in_fov(a, p)]
-                if not pts:
+                if self.rooms and not is_agent[i] and rooms[i] is not None and rooms[i] != a.room \
+                        and b.id not in self._held:
                     continue
+                sel = pts[i][ok[i]]
+                dd = sel - eye
+                L = np.linalg.norm(dd, axis=1, keepdims=True)
+                L[L < 1e-9] = 1e-9
                 first = len(starts)
-                for p in pts:
-                    starts.append(_offset(a.eye, p, 0.3))
-                    ends.append(_beyond(a.eye, p, 0.02))
-                jobs.append((aid, b.id, first, len(pts)))
+                starts.extend((eye + dd * (np.minimum(0.3, L / 2) / L)).tolist())
+                ends.extend((eye + dd * ((L + 0.02) / L)).tolist())
+                jobs.append((aid, b.id, first, len(sel)))
             for lid, loc in self.locations.items():
                 if loc.furniture:
                     continue
                 p = (loc.position[0], loc.position[1], 0.8)
-                if self.rooms and self.room_of(p) not in (None, a.room):
+                if self.rooms and self._room_of_location(lid) not in (None, a.room):
                     continue
                 if self._in_fov(a, p):
                     jobs.append((aid, lid, len(starts), 1))
@@ -521,25 +573,51 @@ class SituationAssessment:
     # -- distances and areas ---------------------------------------------------------------------
     def _distance_facts(self, agents: dict[str, AgentState], objects: list[Body],
                         raw: dict[tuple[str, str], Value]) -> None:
+        """Distance classes of each human's body (xy, to the nearest point of the target's box) and
+        right hand (3D) to every object and piece of furniture, and body to every location."""
         body_th, hand_th = self.domain.body_distance, self.domain.hand_distance
+        if objects:
+            centre = np.array([b.position for b in objects], dtype=float)
+            half = np.array([b.half for b in objects], dtype=float)
+            yaw = np.array([b.yaw for b in objects], dtype=float)
+            c, s_ = np.cos(-yaw), np.sin(-yaw)
+            rooms = [self._room_of_body(b) for b in objects]
+
+        def dists(q: Vec, planar: bool) -> np.ndarray:
+            d = np.asarray(q, dtype=float) - centre
+            lx, ly = c * d[:, 0] - s_ * d[:, 1], s_ * d[:, 0] + c * d[:, 1]
+            ex = np.abs(lx) - half[:, 0]
+            ey = np.abs(ly) - half[:, 1]
+            out = np.maximum(ex, 0) ** 2 + np.maximum(ey, 0) ** 2
+            if not planar:
+                out += np.maximum(np.abs(d[:, 2]) - half[:, 2], 0) ** 2
+            return np.sqrt(out)
+
+        labels = [cls.value for cls in DistanceClass]
+        far = DistanceClass.OUT_OF_RANGE.value
+
+        def classes(d: np.ndarray, th) -> list[str]:
+            idx = np.searchsorted(np.array([th.close, th.medium, th.far]), d, side="left")
+            return [labels[i] for i in idx]
+
         for aid, a in agents.items():
             if a.model.kind != "human":
                 continue
-            for b in objects:
-                if not a.present or (self.rooms and b.id not in self._held and
-                                     self.room_of(b.position) not in (None, a.room)):
-                    raw[(aid, f"distance:{b.id}")] = DistanceClass.OUT_OF_RANGE.value
-                    raw[(aid, f"handDistance:{b.id}")] = DistanceClass.OUT_OF_RANGE.value
-                    continue
-                near = b.closest_point((a.body[0], a.body[1], b.position[2]))
-                raw[(aid, f"distance:{b.id}")] = distance_class(math.hypot(near[0] - a.body[0], near[1] - a.body[1]),
-                                                                 body_th).value
-                if a.hand is not None:
-                    raw[(aid, f"handDistance:{b.id}")] = distance_class(_dist(b.closest_point(a.hand), a.hand),
-                                                                         hand_th).value
+            if objects:
+                body = classes(dists(a.body, True), body_th)
+                hand = classes(dists(a.hand, False), hand_th) if a.hand is not None else None
+                for i, b in enumerate(objects):
+                    other_room = self.rooms and b.id not in self._held and rooms[i] not in (None, a.room)
+                    if not a.present or other_room:
+                        raw[(aid, f"distance:{b.id}")] = far
+                        raw[(aid, f"handDistance:{b.id}")] = far
+                        continue
+                    raw[(aid, f"distance:{b.id}")] = body[i]
+                    if hand is not None:
+                        raw[(aid, f"handDistance:{b.id}")] = hand[i]
             for lid, loc in self.locations.items():
                 d = math.hypot(loc.position[0] - a.body[0], loc.position[1] - a.body[1])
-                same = not self.rooms or self.room_of((loc.position[0], loc.position[1], 0)) in (None, a.room)
+                same = not self.rooms or self._room_of_location(lid) in (None, a.room)
                 cls = distance_class(d, body_th) if a.present and same else DistanceClass.OUT_OF_RANGE
                 raw[(aid, f"distance:{lid}")] = cls.value
 

@@ -1,0 +1,153 @@
+"""``hri bench observer``: situation-assessment tick and belief-update time vs entities and humans.
+
+Metrics (thesis 3.4, 3.5): ``sa_tick_ms`` (one EntityFrame -> FactFrame, pybullet ray casting
+included) and ``belief_update_ms`` (one FactFrame applied to every agent's model by the rules of
+3.5, divergences included), median over the timed ticks, for 10, 50 and 200 entities with 1 and 5
+humans walking through a synthetic household. The baseline is the 10-entity, 1-human case run in
+the same process, so ``ratio`` shows how the cost grows. The target is 50 entities with 5 humans
+at 30 Hz on one core: ``sa_tick_ms + belief_update_ms`` below 33 ms (``observer_30hz_budget_ratio``
+is that sum over 33.3 ms; below 1 meets it).
+"""
+
+from __future__ import annotations
+
+import math
+import random
+import time
+
+from schemas.base import Pose, Quat, Vec3
+from schemas.domain import Domain
+from schemas.enums import EntityKind
+from schemas.perception import EntityFrame, EntityState
+from schemas.world import World
+
+from ._common import Result, median
+
+SIZES = (10, 50, 200)
+HUMANS = (1, 5)
+
+
+def synthetic_world(n_entities: int, seed: int = 0) -> World:
+    """Two rooms, tables in a grid, ``n_entities`` objects and furniture in all."""
+    rng = random.Random(seed)
+    n_tables = max(2, n_entities // 8)
+    furniture, objects = [], []
+    for i in range(n_tables):
+        x, y = 1.5 + (i % 5) * 2.0, 1.5 + (i // 5) * 2.0
+        furniture.append({"id": f"table_{i}", "type": "table", "shape": {"kind": "box", "size": [1.0, 0.7, 0.75]},
+                          "position": [x, y, 0.0], "surface": True})
+    for j in range(n_entities - n_tables):
+        t = j % n_tables
+        kind = rng.choice(["box", "cylinder", "container"])
+        shape = {"kind": kind, "size": [0.12, 0.12, 0.15]} if kind != "cylinder" else \
+            {"kind": "cylinder", "radius": 0.04, "height": 0.12}
+        objects.append({"id": f"obj_{j}", "type": "object", "shape": shape, "container": kind == "container",
+                        "openable": kind == "container", "open": rng.random() < 0.5,
+                        "at": {"on": f"table_{t}", "offset": [rng.uniform(-0.4, 0.4), rng.uniform(-0.3, 0.3)]}})
+    depth = 1.5 + (n_tables // 5 + 1) * 2.0
+    return World.model_validate({
+        "name": f"bench_{n_entities}",
+        "rooms": [{"id": "hall", "polygon": [[0, 0], [11, 0], [11, depth], [0, depth]]}],
+        "locations": [{"id": f"loc_{i}", "position": f["position"][:2], "radius": 1.0, "furniture": f["id"]}
+                      for i, f in enumerate(furniture)],
+        "furniture": furniture, "objects": objects,
+        "areas": [{"id": "robot_area", "kind": "polygon", "attached_to": "robot",
+                   "polygon": [[-0.3, -0.4], [-0.3, 0.4], [-1.5, 1.0], [-1.5, -1.0]]}],
+    })
+
+
+def _q(yaw: float) -> Quat:
+    return Quat(z=math.sin(yaw / 2), w=math.cos(yaw / 2))
+
+
+def frames(world: World, humans: int, ticks: int, dt: float = 1 / 30) -> list[EntityFrame]:
+    """Humans walking circles through the room; the robot still; objects where the world puts them."""
+    tables = {f.id: f for f in world.furniture}
+    obj_states = []
+    for o in world.objects:
+        t = tables[o.at.on]
+        h = (o.shape.size[2] if o.shape.size else o.shape.height) / 2
+        obj_states.append(EntityState(id=o.id, kind=EntityKind.OBJECT, attributes={"isOpen": o.open} if o.openable else {},
+                                      pose=Pose(position=Vec3(x=t.position[0] + o.at.offset[0],
+                                                              y=t.position[1] + o.at.offset[1], z=0.75 + h))))
+    out = []
+    for k in range(ticks):
+        ents = list(obj_states)
+        for a in range(humans + 1):
+            aid = "robot" if a == humans else f"human_{a}"
+            kind = EntityKind.ROBOT if aid == "robot" else EntityKind.HUMAN
+            ang = (k * dt * 0.3 + a * 1.3) if kind is EntityKind.HUMAN else 0.0
+            x, y = 5.5 + 3.0 * math.cos(ang), 2.5 + 1.5 * math.sin(ang)
+            yaw = ang + math.pi / 2
+            q = _q(yaw)
+            ents.append(EntityState(id=aid, kind=kind, pose=Pose(position=Vec3(x=x, y=y), orientation=q)))
+            ents.append(EntityState(id=f"{aid}.head", kind=EntityKind.BODY_PART, parent=aid, part="head",
+                                    pose=Pose(position=Vec3(x=x, y=y, z=1.65 if kind is EntityKind.HUMAN else 1.35),
+                                              orientation=q)))
+            ents.append(EntityState(id=f"{aid}.body", kind=EntityKind.BODY_PART, parent=aid, part="body",
+                                    pose=Pose(position=Vec3(x=x, y=y, z=0.9), orientation=q)))
+            ents.append(EntityState(id=f"{aid}.right_hand", kind=EntityKind.BODY_PART, parent=aid, part="right_hand",
+                                    pose=Pose(position=Vec3(x=x + 0.2 * math.cos(yaw), y=y + 0.2 * math.sin(yaw), z=0.9),
+                                              orientation=q)))
+        out.append(EntityFrame(tick=k, entities=ents))
+    return out
+
+
+def measure(n_entities: int, humans: int, ticks: int, domain: Domain | None = None) -> tuple[float, float]:
+    """Median ms of one situation-assessment tick and of one belief update."""
+    from services.belief_management.beliefs import BeliefManager
+    from services.situation_assessment.assessment import AgentModel, SituationAssessment
+
+    world = synthetic_world(n_entities)
+    agents = [AgentModel("robot", "robot", 0.85, 2.0, 1.35)] + [AgentModel(f"human_{i}") for i in range(humans)]
+    sa = SituationAssessment(world, domain, agents)
+    bm = BeliefManager(domain=domain, entities=set(world.ids()) | {a.id for a in agents})
+    sa_ms, bm_ms = [], []
+    warm = 5
+    try:
+        for k, fr in enumerate(frames(world, humans, ticks + warm)):
+            t = k / 30
+            t0 = time.perf_counter()
+            ff = sa.assess(fr, t)
+            t1 = time.perf_counter()
+            bm.observe(ff, t, [a.id for a in agents[1:]])
+            for a in agents[1:]:
+                bm.divergences(a.id)
+            bm.take_changes()
+            t2 = time.perf_counter()
+            if k >= warm:
+                sa_ms.append((t1 - t0) * 1000)
+                bm_ms.append((t2 - t1) * 1000)
+    finally:
+        sa.close()
+    return median(sa_ms), median(bm_ms)
+
+
+def _domain() -> Domain | None:
+    try:
+        from sim.loader import DOMAINS_DIR
+        import yaml
+
+        return Domain.model_validate(yaml.safe_load((DOMAINS_DIR / "household.yaml").read_text()))
+    except Exception:
+        return None
+
+
+def run(args) -> list[Result]:
+    ticks = 15 if getattr(args, "quick", False) else 60
+    domain = _domain()
+    base_sa, base_bm = measure(SIZES[0], HUMANS[0], ticks, domain)
+    results: list[Result] = []
+    at_target = None
+    for n in SIZES:
+        for h in HUMANS:
+            sa_ms, bm_ms = (base_sa, base_bm) if (n, h) == (SIZES[0], HUMANS[0]) else measure(n, h, ticks, domain)
+            params = {"entities": n, "humans": h, "ticks": ticks}
+            results.append(Result("sa_tick_ms", sa_ms, "ms", baseline=base_sa, params=params))
+            results.append(Result("belief_update_ms", bm_ms, "ms", baseline=base_bm, params=params))
+            if (n, h) == (50, 5):
+                at_target = sa_ms + bm_ms
+    if at_target is not None:
+        results.append(Result("observer_30hz_budget_ratio", at_target / (1000 / 30), "ratio", baseline=1.0,
+                              params={"entities": 50, "humans": 5, "rate_hz": 30}))
+    return results
