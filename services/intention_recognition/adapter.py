@@ -25,6 +25,15 @@ from .recognizer import HumanRecognizer
 log = logging.getLogger("intention_recognition")
 
 
+def preload_pgmpy() -> None:
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        import pgmpy.inference  # noqa: F401
+        import pgmpy.models  # noqa: F401
+
+
 class IntentionRecognitionService(Service):
     name = "intention_recognition"
 
@@ -46,6 +55,7 @@ class IntentionRecognitionService(Service):
             log.error("cannot load scenario %s: %s", self.settings.scenario, exc)
         else:
             self._build(self.loaded)
+            preload_pgmpy()  # importing pgmpy takes seconds: do it before the first tick
         bus.subscribe("beliefs/{agent}", self._on_belief)
         bus.subscribe("perception/entities", self._on_frame)
         bus.subscribe("perception/events", self._on_event)

@@ -210,7 +210,8 @@ class HumanMDP:
         return {a: (0.0 if (k := self.action_ids.get(a)) is None else float(self.q[k, i])) for a in action_ids}
 
     def value(self, state: logic.State) -> float:
-        return float(self.v[self.ensure(state)])
+        i = self.ensure(state)
+        return float(self.v[i])
 
     def action_distribution(self, state: logic.State, action_ids: Iterable[str]) -> dict[str, float] | None:
         """Formula 4.1 over the monitored actions; None when no action leads to the goal."""
