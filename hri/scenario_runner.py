@@ -1,0 +1,292 @@
+"""Run a scenario headless, as fast as lockstep allows, and check its expectations (architecture 5).
+
+:func:`run_scenario` starts (or reuses) a Zenoh router on a free loopback port, starts ``sim``
+and every barrier service of :mod:`hri.dataflow` as separate processes (``python -m hri.cli
+service NAME``) in lockstep mode, collects every message of the key space in this process,
+waits for the clock with ``finished=True`` and the final acks, stops the services and evaluates
+the scenario's ``expect:`` block (:mod:`hri.expectations`). Each run gets its own namespace, so
+runs can share one router (the scenario tests do).
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import logging
+import os
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from schemas import keys as K
+from sim.loader import LoadedScenario, load_scenario
+
+from . import dataflow
+from .expectations import Outcome, Record, Result, Run, evaluate_all
+from .router import free_port, wait_for_port
+from .settings import load
+
+log = logging.getLogger("hri.scenario")
+
+RUNNER = "scenario_runner"
+ROOT = Path(__file__).resolve().parents[1]
+_counter = itertools.count()
+
+
+@dataclass
+class Report:
+    """What happened in one run and how every expectation fared."""
+
+    scenario: str
+    path: str
+    seed: int
+    results: list[Result] = field(default_factory=list)
+    finished: bool = False
+    ticks: int = 0
+    sim_time: float = 0.0
+    wall_time: float = 0.0
+    labels: dict[str, float] = field(default_factory=dict)
+    actions: list[dict] = field(default_factory=list)
+    problems: list[str] = field(default_factory=list)
+    counts: dict[str, int] = field(default_factory=dict)
+    services: dict[str, int | None] = field(default_factory=dict)
+    logs: dict[str, str] = field(default_factory=dict)
+    error: str = ""
+
+    @property
+    def passed(self) -> int:
+        return sum(r.ok for r in self.results)
+
+    @property
+    def failed(self) -> int:
+        return len(self.results) - self.passed + (1 if self.error else 0)
+
+    @property
+    def ok(self) -> bool:
+        return self.failed == 0 and self.finished
+
+    def summary(self) -> str:
+        return f"{self.passed} passed, {self.failed} failed"
+
+    def lines(self) -> list[str]:
+        out = [r.line() for r in self.results]
+        if self.error:
+            out.append(f"FAIL run: {self.error}")
+        return out
+
+    def as_dict(self) -> dict:
+        return {
+            "scenario": self.scenario, "path": self.path, "seed": self.seed, "finished": self.finished,
+            "ticks": self.ticks, "sim_time": self.sim_time, "wall_time": round(self.wall_time, 3),
+            "passed": self.passed, "failed": self.failed, "ok": self.ok, "error": self.error,
+            "expectations": [r.as_dict() for r in self.results], "labels": self.labels, "actions": self.actions,
+            "problems": self.problems, "messages": self.counts, "services": self.services, "logs": self.logs,
+        }
+
+
+class Collector:
+    """Subscribes to every key of the key space and keeps every valid message in arrival order."""
+
+    def __init__(self, bus) -> None:
+        self.bus = bus
+        self.records: list[Record] = []
+        self.finished = threading.Event()
+        self.final_tick: int | None = None
+        self.final_time = 0.0
+        self.acks: dict[str, int] = {}
+        self._cond = threading.Condition()
+        for spec in K.KEYS:
+            bus.subscribe(spec.template, self._on)
+
+    def _on(self, msg, where) -> None:
+        rec = Record(where.template, where.params, msg.header.stamp if msg.header else 0.0, msg,
+                     msg.header.seq if msg.header else 0)
+        with self._cond:
+            self.records.append(rec)
+            if where.template == "clock" and msg.finished and self.final_tick is None:
+                self.final_tick, self.final_time = msg.tick, msg.time
+                self.finished.set()
+            if where.template == "sync/ack/{service}":
+                self.acks[msg.service] = max(msg.tick, self.acks.get(msg.service, -1))
+            self._cond.notify_all()
+
+    def wait_acks(self, names: set[str], tick: int, timeout: float) -> set[str]:
+        deadline = time.monotonic() + timeout
+        with self._cond:
+            while True:
+                late = {n for n in names if self.acks.get(n, -1) < tick}
+                left = deadline - time.monotonic()
+                if not late or left <= 0:
+                    return late
+                self._cond.wait(min(left, 0.2))
+
+
+def barrier_services() -> list[str]:
+    return [s.name for s in dataflow.SERVICES if s.barrier]
+
+
+def _stop(procs: dict[str, subprocess.Popen], grace: float = 5.0) -> None:
+    for p in procs.values():
+        if p.poll() is None:
+            try:
+                os.killpg(p.pid, signal.SIGTERM)
+            except ProcessLookupError:
+                pass
+    deadline = time.monotonic() + grace
+    for p in procs.values():
+        try:
+            p.wait(timeout=max(0.1, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            p.wait(timeout=5)
+
+
+def _tail(path: Path, n: int = 12) -> str:
+    try:
+        return "\n".join(path.read_text(errors="replace").splitlines()[-n:])
+    except OSError:
+        return ""
+
+
+def run_scenario(name_or_path: str | Path, *, seed: int | None = None, report_path: str | Path | None = None,
+                 record: str | Path | None = None, router: str | None = None, services: list[str] | None = None,
+                 timeout: float | None = None, log_dir: str | Path | None = None,
+                 out=None) -> Report:
+    """Run one scenario end to end (see module docstring) and return its :class:`Report`.
+
+    ``router``: endpoint of a running router to reuse (else one is started and stopped).
+    ``services``: barrier services to start (default: all of :mod:`hri.dataflow`).
+    ``out``: a text stream for progress lines (default: nothing is printed).
+    """
+    from .bus import ZenohBus
+
+    loaded: LoadedScenario = load_scenario(name_or_path)
+    sc = loaded.scenario
+    eff_seed = sc.seed if seed is None else seed
+    report = Report(scenario=sc.name, path=str(loaded.path), seed=eff_seed)
+    started = time.monotonic()
+    logs = Path(log_dir) if log_dir else Path(tempfile.mkdtemp(prefix=f"hri-{sc.name}-"))
+    logs.mkdir(parents=True, exist_ok=True)
+    own_router = router is None
+    endpoint = router or f"tcp/127.0.0.1:{free_port()}"
+    namespace = f"run{os.getpid()}x{next(_counter)}"
+    settings = load(connect=[endpoint], listen=[endpoint], namespace=namespace, scenario=str(loaded.path),
+                    time_mode="lockstep", seed=eff_seed, data_dir=logs / "var")
+    names = list(services) if services is not None else barrier_services()
+    env = {**os.environ, **settings.child_env(), "PYTHONUNBUFFERED": "1", "HRI_TIME_MODE": "lockstep",
+           "HRI_PARTICIPANTS": ",".join(names), "HRI_SIM_WAIT_FOR": ",".join([RUNNER] + (["recorder"] if record else [])),
+           "HRI_SEED": str(eff_seed)}
+    if seed is None:
+        env["HRI_SEED"] = "0"  # 0: the scenario's own seed
+    cli = [sys.executable, "-m", "hri.cli"]
+    procs: dict[str, subprocess.Popen] = {}
+    files = []
+
+    def spawn(name: str, argv: list[str]) -> None:
+        path = logs / f"{name}.log"
+        f = open(path, "wb")
+        files.append(f)
+        report.logs[name] = str(path)
+        procs[name] = subprocess.Popen(cli + argv, env=env, stdout=f, stderr=subprocess.STDOUT,
+                                       stdin=subprocess.DEVNULL, start_new_session=True, cwd=ROOT)
+
+    router_proc: dict[str, subprocess.Popen] = {}
+    bus = None
+    collector: Collector | None = None
+    try:
+        if own_router:
+            spawn("router", ["router"])
+            router_proc["router"] = procs.pop("router")
+            if not wait_for_port(endpoint, timeout=15):
+                raise RuntimeError(f"router did not listen on {endpoint}: {_tail(logs / 'router.log')}")
+        bus = ZenohBus(RUNNER, settings)
+        collector = Collector(bus)
+        bus.announce()
+        if record:
+            spawn("recorder", ["service", "recorder", "--output", str(record)])
+        for n in names:
+            spawn(n, ["service", n])
+        spawn("sim", ["service", "sim"])
+        n_ticks = int(sc.duration * sc.rate_hz) + 1
+        limit = timeout if timeout is not None else 90.0 + n_ticks * 0.1
+        if out is not None:
+            print(f"running {sc.name} ({sc.duration:.0f} s simulated, {n_ticks} ticks, seed {eff_seed}) with "
+                  f"{', '.join(['sim'] + names)}", file=out, flush=True)
+        deadline = time.monotonic() + limit
+        while not collector.finished.wait(0.25):
+            dead = {n: p.returncode for n, p in procs.items() if p.poll() is not None}
+            if "sim" in dead:
+                bus.wait_idle(15.0)  # the sim may finish before this process has decoded its last ticks
+                if collector.finished.is_set():
+                    break
+            if "sim" in dead or time.monotonic() > deadline:
+                why = (f"sim exited with code {dead['sim']}" if "sim" in dead else f"no finished clock after {limit:.0f}s")
+                report.error = f"scenario did not finish: {why}"
+                break
+        if collector.finished.is_set():
+            report.finished = True
+            late = collector.wait_acks(set(names), collector.final_tick or 0, timeout=settings.ack_timeout)
+            if late:
+                report.problems.append(f"no final ack from {', '.join(sorted(late))}")
+            try:
+                procs["sim"].wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                pass
+            bus.wait_idle(2.0)
+    finally:
+        if bus is not None:
+            bus.close()
+        _stop({k: v for k, v in procs.items() if k != "recorder"})
+        if "recorder" in procs:
+            _stop({"recorder": procs["recorder"]}, grace=15.0)
+        _stop(router_proc)
+        for f in files:
+            f.close()
+        report.services = {n: p.returncode for n, p in {**procs, **router_proc}.items()}
+    records = collector.records if collector is not None else []
+    _fill(report, loaded, records, collector.final_time if collector is not None and report.finished else None)
+    if report.error:
+        for n, p in report.logs.items():
+            tail = _tail(Path(p), 6)
+            if tail and n in ("sim", "router"):
+                report.problems.append(f"[{n}] {tail}")
+    report.wall_time = time.monotonic() - started
+    if report_path:
+        Path(report_path).write_text(json.dumps(report.as_dict(), indent=2) + "\n")
+    return report
+
+
+def _fill(report: Report, loaded: LoadedScenario, records: list[Record], end: float | None) -> None:
+    labels: dict[str, float] = {}
+    for r in records:
+        t = r.template
+        report.counts[t] = report.counts.get(t, 0) + 1
+        if t == "perception/events" and r.message.kind.value == "label" and r.message.label:
+            labels.setdefault(r.message.label, r.stamp)
+        elif t == "actions/ground_truth":
+            m = r.message
+            report.actions.append({"t": r.stamp, "agent": m.agent, "action": m.action, "target": m.target,
+                                   "ground_truth": True})
+        elif t == "actions/detected":
+            m = r.message
+            report.actions.append({"t": r.stamp, "agent": m.agent, "action": m.action, "target": m.target,
+                                   "ground_truth": False, "confidence": m.confidence})
+        elif t == "diagnostics/{service}" and r.message.severity.value == "error":
+            report.problems.append(f"[{r.message.service}] t={r.stamp:.2f}s {r.message.reason}")
+        elif t == "clock":
+            report.ticks = max(report.ticks, r.message.tick + 1)
+            report.sim_time = max(report.sim_time, r.message.time)
+    report.labels = labels
+    run = Run(records=records, labels=labels, end=end if end is not None else report.sim_time)
+    report.results = evaluate_all(loaded.scenario.expect, run)
+
+
+__all__ = ["Outcome", "Report", "run_scenario", "barrier_services"]
