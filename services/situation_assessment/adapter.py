@@ -38,17 +38,24 @@ class SituationAssessmentService(Service):
                                         robot_id=loaded.scenario.agents.robot.id)
         self.frame: EntityFrame | None = None
         self.done_tick = -1
+        self.clock_tick = -1
         bus.subscribe("perception/entities", self._on_entities)
         bus.subscribe("perception/events", lambda msg, where: None)
 
     def _on_entities(self, frame: EntityFrame, _) -> None:
         self.frame = frame
+        if self.done_tick < frame.tick <= self.clock_tick:
+            self._assess(frame, None)  # arrived after its clock: publish at once rather than lose it
 
     def on_tick(self, clock: Clock) -> None:
+        self.clock_tick = max(self.clock_tick, clock.tick)
         frame = self.frame
-        if frame is None or frame.tick == self.done_tick:
+        if frame is None or frame.tick <= self.done_tick:
             return
-        stamp = frame.header.stamp if frame.header else clock.time
+        self._assess(frame, clock.time)
+
+    def _assess(self, frame: EntityFrame, clock_time: float | None) -> None:
+        stamp = frame.header.stamp if frame.header else (clock_time or 0.0)
         try:
             facts = self.core.assess(frame, stamp)
         except Exception as exc:  # a frame the geometry cannot take must not stop the service

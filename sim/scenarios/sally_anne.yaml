@@ -39,3 +39,19 @@ timeline:
 expect:
   - within: 50.0
     action_detected: {agent: anne, action: put_in, target: box, ground_truth: true}
+  # Belief management (thesis 3.1, 3.5): Sally did not see Anne move the ball.
+  - name: sally_keeps_basket
+    at: t_question
+    belief: {agent: sally, fact: [ball, isIn, basket]}
+  - name: robot_knows_box
+    at: t_question
+    belief: {agent: robot, fact: [ball, isIn, box]}
+  - name: anne_knows_box
+    at: t_question
+    belief: {agent: anne, fact: [ball, isIn, box]}
+  - name: sally_divergence_reported
+    at: t_question
+    divergence: {agent: sally, fact: [ball, isIn, basket]}
+  - name: sally_saw_her_own_put_in
+    at: sally_leaves
+    belief: {agent: sally, fact: [ball, isIn, basket]}
