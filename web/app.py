@@ -142,6 +142,16 @@ def _message(errors: list[dict]) -> str:
     return "; ".join(parts)
 
 
+def offer(queue: "asyncio.Queue[str]", text: str, snapshot) -> None:
+    """Queue ``text`` for a browser; one that fell ``maxsize`` behind gets ``snapshot()`` instead of
+    its backlog (the page then shows the current state at once, not stale updates)."""
+    if queue.full():
+        while not queue.empty():
+            queue.get_nowait()
+        text = snapshot()
+    queue.put_nowait(text)
+
+
 def _goal_errors(errors: list[dict], goal_names: list[str]) -> list[dict]:
     """Say 'unknown goal' rather than pydantic's union-tag wording, and drop the tag from ``loc``."""
     known = ", ".join(goal_names)
@@ -180,7 +190,7 @@ def _allowed(app: FastAPI, request: Request) -> list[str]:
 
 
 def create_app(bridge: Bridge, commander: Commander, context: UiContext | None = None, *,
-               token: str | None = None, host: str = "127.0.0.1") -> FastAPI:
+               token: str | None = None, host: str = "127.0.0.1", ws_backlog: int = 2000) -> FastAPI:
     """The app for one bridge and commander. Refuses a non-loopback ``host`` without ``token``."""
     check_binding(host, token)
     context = context or commander.context
@@ -332,12 +342,10 @@ def create_app(bridge: Bridge, commander: Commander, context: UiContext | None =
             return
         await websocket.accept()
         loop = asyncio.get_running_loop()
-        queue: asyncio.Queue[str] = asyncio.Queue(maxsize=2000)
+        queue: asyncio.Queue[str] = asyncio.Queue(maxsize=ws_backlog)
 
         def put(text: str) -> None:
-            if queue.full():
-                queue.get_nowait()
-            queue.put_nowait(text)
+            offer(queue, text, bridge.snapshot_text)
 
         cid = bridge.connect(lambda text: loop.call_soon_threadsafe(put, text))
 

@@ -9,9 +9,13 @@ that accepts a text, so unit tests drive it with plain lists.
 
 Wire format (server -> browser), one JSON object per WebSocket text frame:
 
-* ``{"type": "snapshot", "state": {...}}`` — first frame after connecting: :meth:`snapshot`.
-* ``{"type": "msg", "key": TEMPLATE, "params": {...}, "data": MESSAGE}`` — a bus message.
-* ``{"type": "alive", "service": NAME, "alive": BOOL}`` — liveliness change.
+* ``{"type": "snapshot", "n": N, "state": {...}}`` — first frame after connecting: :meth:`snapshot`.
+* ``{"type": "msg", "n": N, "key": TEMPLATE, "params": {...}, "data": MESSAGE}`` — a bus message.
+* ``{"type": "alive", "n": N, "service": NAME, "alive": BOOL}`` — liveliness change.
+
+``n`` numbers updates; a snapshot holds every update up to its ``n``. A client that falls behind
+is sent a fresh snapshot instead of its backlog (:meth:`snapshot_text`), and drops any update
+whose ``n`` the snapshot already holds, so it never shows a state the bus never had.
 """
 
 from __future__ import annotations
@@ -61,13 +65,14 @@ class Bridge:
             "commands": deque(maxlen=50),
         }
         self.counts: dict[str, int] = {}
+        self.n = 0
 
     # -- clients --------------------------------------------------------------------------------
     def connect(self, sink: Sink) -> int:
         """Register a client; it first receives the snapshot, then every update."""
         with self._lock:
             cid = next(self._ids)
-            sink(json.dumps({"type": "snapshot", "state": self.snapshot()}))
+            sink(self.snapshot_text())
             self._clients[cid] = sink
             return cid
 
@@ -93,12 +98,14 @@ class Bridge:
         with self._lock:
             self.counts[template] = self.counts.get(template, 0) + 1
             self._fold(template, params, data)
-            self._broadcast(json.dumps({"type": "msg", "key": template, "params": params, "data": data}))
+            self.n += 1
+            self._broadcast(json.dumps({"type": "msg", "n": self.n, "key": template, "params": params, "data": data}))
 
     def set_alive(self, service: str, alive: bool) -> None:
         with self._lock:
             self.state["health"][service] = alive
-            self._broadcast(json.dumps({"type": "alive", "service": service, "alive": alive}))
+            self.n += 1
+            self._broadcast(json.dumps({"type": "alive", "n": self.n, "service": service, "alive": alive}))
 
     def _fold(self, template: str, params: dict[str, str], data: dict[str, Any]) -> None:
         s = self.state
@@ -144,6 +151,11 @@ class Bridge:
             s["timeline"].append({"t": stamp, "key": template, "data": data})
 
     # -- output ---------------------------------------------------------------------------------
+    def snapshot_text(self) -> str:
+        """The snapshot frame, numbered with the last update it holds."""
+        with self._lock:
+            return json.dumps({"type": "snapshot", "n": self.n, "state": self.snapshot()})
+
     def snapshot(self) -> dict[str, Any]:
         """A JSON-ready copy of the whole state (the ``GET /api/state`` body)."""
         with self._lock:

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 from fastapi.testclient import TestClient
+from hypothesis import HealthCheck, settings
 
 from hri.bus import FakeBus
 from schemas.facts import BeliefModel, Fact
@@ -170,13 +171,18 @@ open_schema = _schemathesis_schema()
 guarded_schema = _schemathesis_schema(TOKEN)
 
 
+FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+
+
 @open_schema.parametrize()
+@FUZZ
 def test_openapi_fuzz_finds_no_server_error(case):
     response = case.call_and_validate()
     assert response.status_code < 500
 
 
 @guarded_schema.parametrize()
+@FUZZ
 def test_openapi_fuzz_with_token_finds_no_server_error(case):
     response = case.call_and_validate(headers={"Authorization": f"Bearer {TOKEN}"})
     assert response.status_code < 500

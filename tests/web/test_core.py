@@ -185,3 +185,20 @@ def test_redact_filter_scrubs_the_token(caplog):
         lg.info("GET /ws?token=%s", "tok-ABCDEFGHIJKLMNOP")
     lg.removeFilter(f)
     assert "tok-ABCDEFGHIJKLMNOP" not in caplog.text and "token=***" in caplog.text
+
+
+def test_updates_are_numbered_and_a_lagging_client_gets_a_snapshot():
+    import asyncio
+
+    from web.app import offer
+
+    b = Bridge()
+    q: asyncio.Queue[str] = asyncio.Queue(maxsize=3)
+    b.connect(lambda text: offer(q, text, b.snapshot_text))
+    for i in range(5):
+        b.handle("speech", {}, _stamp(Utterance(text=f"u{i}"), seq=i))
+    frames = [json.loads(q.get_nowait()) for _ in range(q.qsize())]
+    assert [f["type"] for f in frames] == ["snapshot", "msg", "msg"]
+    assert frames[0]["n"] == 3 and len(frames[0]["state"]["timeline"]) == 3
+    assert [f["n"] for f in frames[1:]] == [4, 5]
+    assert json.loads(b.snapshot_text())["n"] == 5

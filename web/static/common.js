@@ -108,7 +108,7 @@ const HRI = (() => {
   }
 
   // -- live stream ----------------------------------------------------------------------------
-  let ws = null, backoff = 250, renderQueued = false, onRender = () => {}, onStatus = () => {};
+  let ws = null, lastN = -1, backoff = 250, renderQueued = false, onRender = () => {}, onStatus = () => {};
 
   function scheduleRender() {
     if (renderQueued) return;
@@ -125,6 +125,8 @@ const HRI = (() => {
     ws.onopen = () => { backoff = 250; onStatus(true); };
     ws.onmessage = (ev) => {
       const m = JSON.parse(ev.data);
+      if (m.type !== "snapshot" && m.n <= lastN) return;  // already in the snapshot
+      lastN = m.n;
       if (m.type === "snapshot") loadSnapshot(m.state);
       else if (m.type === "msg") {
         fold(m.key, m.params || {}, m.data);

@@ -1,0 +1,28 @@
+"""`hri bench web --quick` runs end to end and reports its two metrics (values are not asserted:
+speed is measured, never tested)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import pytest
+
+from .conftest import chromium_path
+
+pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.integration, pytest.mark.timeout(180)]
+
+
+def test_bench_web_reports_both_latencies():
+    if chromium_path() is None:
+        pytest.skip("Debian chromium not installed")
+    from hri.bench import web
+
+    results = {r.metric: r for r in web.run(argparse.Namespace(quick=True))}
+    assert set(results) == {"bus_to_browser_ms", "tap_to_bus_ms"}
+    for r in results.values():
+        d = r.as_dict()
+        assert d["unit"] == "ms" and math.isfinite(d["value"]) and d["baseline"] is not None
+        assert d["params"]["n"] == 30 and d["params"]["baseline"]["n"] == 30
+        assert d["params"]["p99"] >= d["params"]["median"] >= d["params"]["min"]
+        assert abs(d["params"]["clock_offset_ms"]) < 1000
