@@ -14,6 +14,7 @@ from schemas.base import Pose, Quat, Vec3
 from schemas.enums import EntityKind, GoalState, RobotCommandKind, UiCommandKind
 from schemas.facts import BeliefModel, Divergence, Divergences, Fact, FactFrame
 from schemas.goals import GoalStatus
+from schemas.guide import GuideStatus
 from schemas.intentions import IntentionEstimate
 from schemas.perception import Clock, EntityFrame, EntityState
 from schemas.speech import Utterance
@@ -94,6 +95,10 @@ def test_destination_picker_in_a_guide_world(router, bus_of, phone):
     phone.tap("#destinations button[data-destination='gate_b18']")
     req = goals.wait(lambda m: m.name == "guide_to", what="guide_to on goals/requests")
     assert req.parameters == {"destination": "gate_b18"}
+    web.bus.publish("guide/status", GuideStatus(goal_id=req.goal_id, destination="gate_b18", state="guiding",
+                                                route=["n_entrance", "n_mid", "gate_b18"], remaining_m=7.0))
+    phone.wait_for_function("document.getElementById('guide-status').textContent.includes('guiding')")
+    assert "Guiding to gate_b18: guiding, 7 m to go" in phone.inner_text("#guide-status")
     screenshot(phone, "tablet-guide")
 
 
