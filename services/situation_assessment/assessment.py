@@ -436,7 +436,7 @@ class SituationAssessment:
             centre = np.array([b.position for b in seeables], dtype=float)
             half = np.array([b.half for b in seeables], dtype=float)
             yaw = np.array([b.yaw for b in seeables], dtype=float)
-            rooms = [self._room_of_body(b) for b in seeables]
+            rooms = [agents[b.id].room if b.id in agents else self._room_of_body(b) for b in seeables]
             is_agent = np.array([b.id in agents for b in seeables])
             heads = np.array([agents[b.id].eye if b.id in agents else b.position for b in seeables], dtype=float)
         for aid, a in agents.items():
@@ -469,8 +469,7 @@ class SituationAssessment:
             for i, b in enumerate(seeables):
                 if b.id == aid or not ok[i].any():
                     continue
-                if self.rooms and not is_agent[i] and rooms[i] is not None and rooms[i] != a.room \
-                        and b.id not in self._held:
+                if self.rooms and rooms[i] is not None and rooms[i] != a.room and b.id not in self._held:
                     continue
                 sel = pts[i][ok[i]]
                 dd = sel - eye
