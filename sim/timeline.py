@@ -258,6 +258,7 @@ class Timeline:
         above = (inside[0], inside[1], st._top(container) + st.half_height(oid) + 0.03)
         agent.look_target = container
         yield from agent.move_hand(above, self.sim.dt)
+        yield from agent.move_hand((inside[0], inside[1], inside[2] + 0.02), self.sim.dt)
         st.put(oid, inside, "in", container)
         run.binding.update(object=oid, container=container, location=st.entity_location(container) or "")
         yield from agent.retract(self.sim.dt)
@@ -318,7 +319,6 @@ class Timeline:
         inside, outside, room = self._exit_points(agent)
         run.binding["room"] = room or ""
         agent.x, agent.y = outside
-        agent.yaw = yaw_to(outside, inside)
         agent.present = True
         yield from agent.walk([inside], self.sim.dt)
         if target is not None:
