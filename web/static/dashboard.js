@@ -243,8 +243,12 @@
       const t0 = hist[0].t, t1 = Math.max(hist[hist.length - 1].t, t0 + 1e-6);
       const W = 320, H = 110;
       const X = (t) => ((t - t0) / (t1 - t0)) * W, Y = (p) => H - p * H;
-      const svg = s("svg", { viewBox: `-2 -2 ${W + 4} ${H + 4}`, class: "chart", "data-human": h },
+      const svg = s("svg", { viewBox: `-2 -2 ${W + 4} ${H + 16}`, class: "chart", "data-human": h },
         s("line", { x1: 0, y1: Y(0.5), x2: W, y2: Y(0.5), class: "grid" }),
+        s("line", { x1: 0, y1: H, x2: W, y2: H, class: "axis" }),
+        s("text", { x: 0, y: H + 12, class: "tick" }, `${t0.toFixed(1)} s`),
+        s("text", { x: W, y: H + 12, class: "tick end" }, `${t1.toFixed(1)} s`),
+        s("text", { x: 2, y: 9, class: "tick" }, "p = 1"),
         names.map((n, i) => s("polyline", { class: "series", stroke: COLORS[i % COLORS.length], "data-intention": n,
           points: hist.map((p) => `${X(p.t).toFixed(1)},${Y(p.p[n] || 0).toFixed(1)}`).join(" ") })));
       const cur = state.intentions[h] || {};
