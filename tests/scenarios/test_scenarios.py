@@ -1,0 +1,47 @@
+"""Every scenario file of sim/scenarios/ runs through the same machinery as `hri scenario run`.
+
+One router serves every run (each run has its own namespace); the services are the real ones,
+as separate processes in lockstep. A scenario passes only when every expectation holds.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from hri.router import free_port, wait_for_port
+from hri.scenario_runner import run_scenario
+from sim.loader import list_scenarios
+
+pytestmark = [pytest.mark.slow, pytest.mark.integration]
+
+
+@pytest.fixture(scope="module")
+def shared_router(tmp_path_factory):
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    from hri.settings import load
+
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    s = load(connect=[endpoint], listen=[endpoint])
+    log = open(tmp_path_factory.mktemp("router") / "router.log", "wb")
+    p = subprocess.Popen([sys.executable, "-m", "hri.cli", "router"], env={**os.environ, **s.child_env()},
+                         stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    assert wait_for_port(endpoint, timeout=15)
+    yield endpoint
+    os.killpg(p.pid, signal.SIGTERM)
+    p.wait(timeout=10)
+    log.close()
+
+
+@pytest.mark.timeout(420)
+@pytest.mark.parametrize("name", list_scenarios())
+def test_scenario(name, shared_router, tmp_path):
+    report = run_scenario(name, router=shared_router, log_dir=tmp_path, report_path=tmp_path / "report.json",
+                          timeout=360)
+    lines = "\n".join(report.problems[:10] + report.lines())
+    assert report.finished, lines
+    assert report.ok, f"{report.summary()}\n{lines}"
