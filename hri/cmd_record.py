@@ -41,6 +41,7 @@ def register(sub, add_common) -> None:
                    help="replay the inputs into freshly started services and compare their outputs")
     p.add_argument("--services", help="--check: comma-separated services to start (default: from the recording)")
     p.add_argument("--logs", help="--check: keep the services' logs in this directory")
+    p.add_argument("--save", help="--check: also write what the replayed services published into this MCAP file")
     p.add_argument("--ack-timeout", type=float, default=30.0, help="seconds to wait for a tick's acks")
     add_common(p)
     p.set_defaults(func=cmd_replay)
@@ -154,7 +155,8 @@ def _check(args, rec: Recording, keys: KeyFilter, window: Window) -> int:
     services = [x.strip() for x in args.services.split(",") if x.strip()] if args.services else None
     try:
         result = run_check(rec.path, services=services, keys=keys, window=window, ack_timeout=args.ack_timeout,
-                           log_dir=Path(args.logs) if args.logs else None)
+                           log_dir=Path(args.logs) if args.logs else None,
+                           save=Path(args.save) if args.save else None)
     except RecordingError as exc:
         return _err(str(exc))
     except (CheckError, KeyError) as exc:

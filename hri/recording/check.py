@@ -190,8 +190,13 @@ class _Procs:
 
 def run_check(path: str | Path, *, services: list[str] | None = None, keys: KeyFilter | None = None,
               window: Window | None = None, ack_timeout: float = 30.0, start_timeout: float = 90.0,
-              settle: float = 0.5, log_dir: Path | None = None, say: Callable[[str], None] = print) -> CheckResult:
-    """Run the determinism check of ``path`` and return the comparison (see module docs)."""
+              settle: float = 0.5, log_dir: Path | None = None, save: Path | None = None,
+              say: Callable[[str], None] = print) -> CheckResult:
+    """Run the determinism check of ``path`` and return the comparison (see module docs).
+
+    ``save``: also write everything seen on the bus during the replay into this MCAP file, to
+    inspect a difference with ``hri log`` or Foxglove next to the original.
+    """
     from hri.bus import ZenohBus
     from hri.router import free_port, wait_for_port
     from hri.service import Barrier
@@ -213,11 +218,11 @@ def run_check(path: str | Path, *, services: list[str] | None = None, keys: KeyF
                     seed=p.seed, time_mode="lockstep", data_dir=log_dir / "var", ack_timeout=ack_timeout)
     env = {**os.environ, **settings.child_env(), "PYTHONUNBUFFERED": "1", "HRI_PARTICIPANTS": ",".join(p.participants)}
     procs = _Procs(log_dir, env)
-    collected: list[tuple[str, bytes]] = []
+    collected: list[tuple[str, bytes, float]] = []
     last_rx = [time.monotonic()]
 
-    def on_raw(key: str, payload: bytes, _t: float) -> None:
-        collected.append((key, payload))
+    def on_raw(key: str, payload: bytes, t: float) -> None:
+        collected.append((key, payload, t))
         last_rx[0] = time.monotonic()
 
     t_start = time.monotonic()
@@ -255,12 +260,14 @@ def run_check(path: str | Path, *, services: list[str] | None = None, keys: KeyF
                 problems.append(f"{s} missed the ack deadline on {n} tick(s)")
     finally:
         procs.stop()
+        if save is not None:
+            _save(save, p, collected)
     keys = keys or KeyFilter()
     window = window or Window()
     exp = [(m.key, m.data) for m in p.outputs if keys(m.key) and window(m)]
     cut = max((o.stamp for o in p.outputs), default=None) if p.last_tick is not None else None
     act = []
-    for key, payload in collected:
+    for key, payload, _t in collected:
         if is_annotation(p.namespace, key) or not keys(key):
             continue
         header = Recorded(key, payload, 0, 0, 0, "", 0).header
@@ -271,6 +278,16 @@ def run_check(path: str | Path, *, services: list[str] | None = None, keys: KeyF
             act.append((key, payload))
     comparison = compare(exp, act)
     return CheckResult(p, comparison, stats, startup, problems, log_dir)
+
+
+def _save(path: Path, p: CheckPlan, collected: list[tuple[str, bytes, float]]) -> None:
+    from .writer import RecordingWriter
+
+    meta = {"scenario": p.scenario, "seed": p.seed, "participants": ",".join(p.participants),
+            "replay_of": "hri replay --check", "services": ",".join(p.services)}
+    with RecordingWriter(path, p.namespace, metadata=meta) as w:
+        for key, payload, t in list(collected):
+            w.write(key, payload, int(t * 1e9))
 
 
 def report(result: CheckResult, say: Callable[[str], None] = print) -> int:

@@ -70,7 +70,13 @@ class Difference:
     actual: Any = None
     path: str | None = None
 
-    def render(self, context: int = 3) -> str:
+    def render(self, context: int = 3, max_lines: int = 80) -> str:
+        text = self._render(context).splitlines()
+        if len(text) > max_lines:
+            text = text[:max_lines] + [f"  ... ({len(text) - max_lines} more diff lines)"]
+        return "\n".join(text)
+
+    def _render(self, context: int) -> str:
         head = f"{self.key} message #{self.position} (stamp {self.stamp:.3f} s): "
         if self.kind == "missing":
             return head + "recorded but not published by the replayed services:\n" + "\n".join(
