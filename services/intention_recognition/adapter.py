@@ -19,7 +19,7 @@ from schemas.enums import EventKind, Severity
 
 from .entities import EntityTable, state_of
 from .mdp import MDPCache
-from .observations import PoseTracker, static_positions
+from .observations import PoseTracker, furniture_tops, static_positions
 from .recognizer import HumanRecognizer
 
 log = logging.getLogger("intention_recognition")
@@ -65,7 +65,7 @@ class IntentionRecognitionService(Service):
         domain, sc = loaded.domain, loaded.scenario
         entities = EntityTable.from_scenario(loaded).by_type
         pos, flat = static_positions(loaded.world)
-        self.tracker = PoseTracker(domain, pos, flat)
+        self.tracker = PoseTracker(domain, pos, flat, furniture_tops(loaded.world))
         mdps = MDPCache()
         radius = {loc.id: loc.radius for loc in loaded.world.locations}
         self.contexts = {k: v for k, v in sc.contexts.items() if k in domain.contexts}

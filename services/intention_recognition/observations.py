@@ -8,8 +8,11 @@ For each action node the observations are about the action's *target*:
 * ``hand`` and ``approach_leave`` actions: ``hand_distance`` and ``hand_toward``, the same for the
   right hand with the ``hand_distance`` thresholds.
 
-Distances to places and furniture are horizontal (they have no height); to objects they are 3-D.
-Time comes from the perception stamps, never from the wall clock.
+Observed distances are 3-D to objects and horizontal to places, furniture and for the body (the
+distance "from the target" of 4.4.2, to its centre). Detecting that a hand action on a piece of
+furniture (or a place standing for one, e.g. ``table``) was performed uses the distance to the
+piece's top face instead (:meth:`PoseTracker.contact_distance`): a hand putting something down
+anywhere on the table touches it. Time comes from the perception stamps, never the wall clock.
 """
 
 from __future__ import annotations
@@ -46,8 +49,10 @@ def distance_class(d: float, th: DistanceThresholds) -> DistanceClass:
 class PoseTracker:
     """Latest poses of every entity and a short history of distances per (agent part, target)."""
 
-    def __init__(self, domain: Domain, static: Mapping[str, Point] | None = None, flat: set[str] | None = None) -> None:
+    def __init__(self, domain: Domain, static: Mapping[str, Point] | None = None, flat: set[str] | None = None,
+                 tops: Mapping[str, "Top"] | None = None) -> None:
         self.domain = domain
+        self.tops = dict(tops or {})
         self.window = domain.recognition.toward_window
         self.eps = domain.recognition.toward_epsilon
         self.static = dict(static or {})
@@ -71,7 +76,7 @@ class PoseTracker:
         a, b = self.position(part_id), self.position(target)
         if a is None or b is None:
             return None
-        if target in self.flat or part_id.endswith(".body"):
+        if part_id.endswith(".body") or target in self.flat:
             return math.hypot(a[0] - b[0], a[1] - b[1])
         return math.dist(a, b)
 
@@ -100,6 +105,47 @@ class PoseTracker:
         if target is None:
             return None
         return self.distance(f"{human}.{PART[observation]}", target)
+
+    def contact_distance(self, human: str, observation: str, target: str | None) -> float | None:
+        """Distance used to decide that an action was performed: to the top face for furniture."""
+        if target is None:
+            return None
+        if observation != "body" and target in self.tops:
+            hand = self.position(f"{human}.{PART[observation]}")
+            return None if hand is None else self.tops[target].distance(hand)
+        return self.raw_distance(human, observation, target)
+
+
+class Top:
+    """The top face of a piece of furniture: a rectangle at height ``z`` (yaw around z)."""
+
+    def __init__(self, cx: float, cy: float, hx: float, hy: float, yaw: float, z: float) -> None:
+        self.cx, self.cy, self.hx, self.hy, self.yaw, self.z = cx, cy, hx, hy, yaw, z
+
+    def distance(self, p: Point) -> float:
+        c, s = math.cos(-self.yaw), math.sin(-self.yaw)
+        dx, dy = p[0] - self.cx, p[1] - self.cy
+        lx, ly = c * dx - s * dy, s * dx + c * dy
+        ox, oy = max(0.0, abs(lx) - self.hx), max(0.0, abs(ly) - self.hy)
+        return math.sqrt(ox * ox + oy * oy + (p[2] - self.z) ** 2)
+
+
+def furniture_tops(world) -> dict[str, Top]:
+    """Top faces of the world's furniture, also under the ids of the places that stand for them."""
+    tops: dict[str, Top] = {}
+    for f in world.furniture:
+        if f.shape.size is not None:
+            sx, sy, sz = f.shape.size
+        elif f.shape.radius is not None:
+            sx = sy = 2 * f.shape.radius
+            sz = f.shape.height or 0.0
+        else:
+            continue
+        tops[f.id] = Top(f.position[0], f.position[1], sx / 2, sy / 2, f.yaw, f.position[2] + sz)
+    for loc in world.locations:
+        if loc.furniture in tops:
+            tops[loc.id] = tops[loc.furniture]
+    return tops
 
 
 def static_positions(world) -> tuple[dict[str, Point], set[str]]:

@@ -101,6 +101,7 @@ class HumanRecognizer:
         self.graph_key: tuple | None = None
         self.graph_builds = 0
         self.armed: dict[str, float] = {}
+        self.blocked: set[str] = set()
         self.last_detected: tuple[str, float] | None = None
         self.warned: set[tuple] = set()
         self.counter = 0
@@ -148,6 +149,7 @@ class HumanRecognizer:
                                         distance_table=self.settings.distance_table)
             self.graph_key = key
             self.graph_builds += 1
+            self.blocked = {a.id for a in acts if self._within(a)}
         assert self.graph is not None
         obs: dict[tuple[str, str], object] = {}
         for a in acts:
@@ -175,25 +177,42 @@ class HumanRecognizer:
         return result
 
     # -- detection (4.2.4) --------------------------------------------------------------------
+    def _within(self, g: GroundedAction) -> bool:
+        """The human's body or hand is already at the action's target (see :meth:`_detect`)."""
+        action = self.domain.actions[g.name]
+        d = self.tracker.contact_distance(self.human, action.observation, g.target)
+        if d is None:
+            return False
+        if action.observation == "body":
+            return d <= max(self.settings.sigma_body, self._radius(g.target))
+        return d <= self.settings.sigma + self.settings.leave_margin
+
     def _detect(self, by_id: dict[str, GroundedAction], best: str | None, selected: bool,
                 probs: Mapping[str, float], now: float) -> DetectedAction | None:
+        """An action is performed when it is selected and its geometry agrees (4.2.4).
+
+        An action that became possible while the hand (or body) was already at its target, like
+        taking back the bottle one has just put down, needs a new approach: the hand must leave
+        the target first.
+        """
         s = self.settings
+        self.blocked = {aid for aid in self.blocked if aid in by_id and self._within(by_id[aid])}
         for aid in list(self.armed):
             g = by_id.get(aid)
             if g is None:
                 del self.armed[aid]
                 continue
-            d = self.tracker.raw_distance(self.human, "approach_leave", g.target)
+            d = self.tracker.contact_distance(self.human, "approach_leave", g.target)
             if d is not None and d > s.sigma + s.leave_margin:
                 started = self.armed.pop(aid)
                 return self._performed(g, started, now, probs.get(aid, 0.0))
-        if best is None or not selected:
+        if best is None or not selected or best in self.blocked:
             return None
         g = by_id[best]
         action = self.domain.actions[g.name]
         if self.last_detected and self.last_detected[0] == g.id and now - self.last_detected[1] < PENDING_SECONDS:
             return None
-        d = self.tracker.raw_distance(self.human, action.observation, g.target)
+        d = self.tracker.contact_distance(self.human, action.observation, g.target)
         if d is None:
             return None
         if action.observation == "body":

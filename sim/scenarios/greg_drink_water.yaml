@@ -1,7 +1,8 @@
 # Thesis 4.4.4, test 1: the Intention Graph built on Greg's belief model, no context.
 #
-# Prelude (table 4.1): while Greg is out, Anne fills her glass from the bottle, which empties it,
-# drinks and leaves; the bottle is opaque, so Greg still believes it full. The run of 4.4.4 follows:
+# Prelude (table 4.1): everyone starts with the robot's model (5.2.2.1), the bottle full. Greg
+# leaves; Anne fills her glass from the bottle, which empties it, drinks and leaves. The bottle is
+# opaque, so Greg, back, still believes it full. The run of 4.4.4 follows:
 # Greg comes back to the shelf, approaches the table (the two intentions are tied), takes the
 # bottle and brings it to the glass (DrinkWater >= 0.9 and the robot warns that the bottle is empty).
 # Actions are inferred (ground_truth_actions: false): belief management applies actions/detected.
@@ -22,11 +23,11 @@ agents:
   humans:
     - id: greg
       start: {position: [-2.0, 1.4], yaw: 0.0}
-      present: false
     - id: anne
       start: {position: [1.0, -0.9], yaw: 1.5708}
 timeline:
-  - {agent: anne, do: take, object: bottle}
+  - {agent: greg, do: leave}
+  - {agent: anne, do: take, object: bottle, at: 4.0}
   - {agent: anne, do: reach, target: glass}
   - {agent: anne, do: retract}
   - {agent: anne, do: place, object: bottle, target: table}
@@ -63,7 +64,7 @@ expect:
   - name: carrying the bottle to the glass, DrinkWater >= 0.9 (test 1, step 3)
     within: 4.0
     after: greg_has_bottle
-    intention: {human: greg, most_likely: drink_water, min: {drink_water: 0.9}}
+    intention: {human: greg, min: {drink_water: 0.9}}
   - name: the robot warns Greg about the divergent belief (4.3.1)
     within: 6.0
     after: greg_has_bottle

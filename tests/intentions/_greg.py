@@ -16,7 +16,7 @@ from schemas.enums import EntityKind
 from schemas.perception import EntityFrame, EntityState
 from services.intention_recognition.entities import EntityTable
 from services.intention_recognition.mdp import MDPCache
-from services.intention_recognition.observations import PoseTracker, static_positions
+from services.intention_recognition.observations import PoseTracker, furniture_tops, static_positions
 from services.intention_recognition.recognizer import HumanRecognizer
 
 DT = 0.05
@@ -66,7 +66,7 @@ class GregRun:
         self.dom = dom or domain()
         w = world()
         pos, flat = static_positions(w)
-        self.tracker = PoseTracker(self.dom, pos, flat)
+        self.tracker = PoseTracker(self.dom, pos, flat, furniture_tops(w))
         self.rec = HumanRecognizer(self.dom, entities(self.dom), "greg", self.tracker, MDPCache(),
                                    belief_source=belief_source, use_intentions=use_intentions,
                                    location_radius={loc.id: loc.radius for loc in w.locations},

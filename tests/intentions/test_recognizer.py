@@ -77,9 +77,10 @@ def test_greg_robot_belief():
     assert approach.belief_source == "robot"
     for e in (approach, at_bottle, at_glass):
         assert e.intentions["drink_water"] == 0.0 and e.most_likely_intention == "reorder_table"
-    assert "fill(greg,glass,bottle,table)" not in at_glass.actions
-    assert at_glass.most_likely_action == "place(greg,bottle,table)"
     assert r.warnings == []
+    # The hand bringing the bottle over the table reads as putting it down (4.4.4, test 3).
+    assert [(d.action, d.target) for d in r.detected][:3] == [("move", "table"), ("take", "bottle"), ("place", "table")]
+    assert all(not a.startswith("fill(") for e in (at_bottle, at_glass) for a in e.actions)
 
 
 def test_fill_is_detected_by_approach_and_leave():
@@ -163,3 +164,24 @@ def test_differing_facts_and_phrases():
                                        reference_value=1)) == "the cookie box is full"
     assert "colour" in phrase(domain(), Divergence(subject="mug", predicate="colour", agent_value="red",
                                                     reference_value="blue"))
+
+
+def test_taking_back_needs_a_new_approach():
+    """After a place the hand is still on the bottle: no take until the hand has left and come back."""
+    r = GregRun(belief_source="robot")
+    r.walk_to(1.0, -0.6)
+    r.wait(0.5)
+    r.reach(BOTTLE)
+    r.wait(0.2)
+    r.retract()
+    spot = (1.3, 0.2, 0.80)
+    r.reach(spot)
+    assert [d.action for d in r.detected] == ["move", "take", "place"]
+    r.holding = None
+    r.objects["bottle"] = spot
+    r.wait(1.0)
+    assert [d.action for d in r.detected] == ["move", "take", "place"]
+    r.retract()
+    r.reach(spot)
+    r.wait(0.2)
+    assert [d.action for d in r.detected] == ["move", "take", "place", "take"]
