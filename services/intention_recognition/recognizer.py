@@ -16,6 +16,11 @@ Each tick :meth:`HumanRecognizer.step`:
 
 Inference never stops once an intention is selected, so a human who changes his mind is followed
 (4.5). With ``use_intentions=False`` the graph has only actions and observations (4.2.5).
+
+**Initial beliefs (5.2.2.1).** "At the start of the scenario the system assumes that [humans] have
+the same belief model as itself." A partially observable fact that the human's model lacks (no
+rule of 3.5 can ever give it to him) is taken from the robot's model as it was when the human was
+first seen; facts belief management does provide always win.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ from dataclasses import dataclass, field
 from hri import logic
 from schemas.actions import DetectedAction, Triple
 from schemas.domain import Domain
+from schemas.enums import Observability
 from schemas.facts import Divergence
 from schemas.intentions import DivergentBeliefWarning, IntentionEstimate
 
@@ -105,6 +111,8 @@ class HumanRecognizer:
         self.last_detected: tuple[str, float] | None = None
         self.warned: set[tuple] = set()
         self.counter = 0
+        self.initial: dict[tuple[str, str], object] | None = None
+        self.hidden = {p for p, a in domain.attributes.items() if a.observability is Observability.PARTIALLY}
 
     # -- inputs -------------------------------------------------------------------------------
     def set_belief(self, agent: str, state: dict[tuple[str, str], object], *, present: bool = True) -> None:
@@ -118,6 +126,9 @@ class HumanRecognizer:
         if state is None:
             return None
         state = dict(state)
+        if agent != self.robot and self.initial:
+            for k, v in self.initial.items():
+                state.setdefault(k, v)
         self.pending = [p for p in self.pending if p.until >= now]
         for p in self.pending:
             for s, pr, v in p.postconditions:
@@ -126,6 +137,8 @@ class HumanRecognizer:
 
     # -- one tick -----------------------------------------------------------------------------
     def step(self, now: float, contexts: Mapping[str, object]) -> StepResult | None:
+        if self.initial is None and self.present and self.human in self.beliefs and self.robot in self.beliefs:
+            self.initial = {k: v for k, v in self.beliefs[self.robot].items() if k[1] in self.hidden}
         source = self.human if self.belief_source == "human" else self.robot
         state = self.belief(source, now)
         if state is None or not self.present:

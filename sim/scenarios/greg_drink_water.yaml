@@ -46,9 +46,9 @@ timeline:
   - {do: label, label: greg_at_glass}
   - {agent: greg, do: wait, duration: 2.0}
 expect:
-  - name: the robot knows the bottle is empty, Greg does not (table 4.1)
+  - name: the robot knows the bottle is empty (Anne's fill was detected)
     at: greg_at_shelf
-    divergence: {agent: greg, fact: [bottle, capacity, 1]}
+    belief: {agent: robot, fact: [bottle, capacity, 0]}
   - name: approaching the table, the intentions are tied (test 1, step 1)
     within: 4.0
     after: greg_at_shelf

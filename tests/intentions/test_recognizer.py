@@ -185,3 +185,19 @@ def test_taking_back_needs_a_new_approach():
     r.reach(spot)
     r.wait(0.2)
     assert [d.action for d in r.detected] == ["move", "take", "place", "take"]
+
+
+def test_initial_beliefs_default_to_the_robots_for_hidden_facts():
+    """5.2.2.1: a human first seen gets the robot's partially observable facts his model lacks."""
+    r = GregRun()
+    r.beliefs["greg"] = {k: v for k, v in HUMAN_BELIEF.items() if k != ("bottle", "capacity")}
+    r.beliefs["robot"] = {**ROBOT_BELIEF, ("bottle", "capacity"): 1.0}  # full when Greg is first seen
+    r.step()
+    r.beliefs["robot"][("bottle", "capacity")] = 0.0  # emptied later, unknown to Greg
+    r.step()
+    assert r.rec.belief("greg", r.t)[("bottle", "capacity")] == 1.0
+    assert r.rec.belief("robot", r.t)[("bottle", "capacity")] == 0.0
+    r.beliefs["greg"][("bottle", "capacity")] = "unknown"  # what belief management says wins
+    r.step()
+    assert r.rec.belief("greg", r.t)[("bottle", "capacity")] == "unknown"
+    assert ("greg", "isAt") not in r.rec.initial  # fully observable facts are left to perception
