@@ -8,7 +8,7 @@ from typing import Annotated, ClassVar, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from .facts import Value
-from .world import XY, World
+from .world import XY, Placement, World
 
 
 class Strict(BaseModel):
@@ -148,6 +148,13 @@ class Scenario(Strict):
     ground_truth_actions: bool = Field(default=True, description="Belief management applies timeline actions (test mode).")
     intentions: list[str] | None = Field(
         default=None, description="Intentions of the domain the Intention Graphs consider (default: all of them)."
+    )
+    placements: dict[str, Placement] = Field(
+        default_factory=dict, description="Where world objects start in this scenario, overriding the world file "
+        "(e.g. keys: {held_by: max})."
+    )
+    attributes: dict[str, dict[str, Value]] = Field(
+        default_factory=dict, description="Entity attributes overriding the world file (e.g. bottle: {capacity: 0})."
     )
 
     @model_validator(mode="after")

@@ -257,10 +257,47 @@ def load_scenario(name_or_path: str | Path) -> LoadedScenario:
             raise ScenarioError(f"{path}:{at('domain')}: domain: {exc}", path=path, line=at("domain"),
                                 field_path="domain") from None
         raise
+    world = _apply_overrides(scenario, world, path, lines)
     loaded = LoadedScenario(scenario=scenario, world=world, domain=domain, path=path, world_path=world_path,
                             domain_path=domain_path, lines=lines)
     _check_references(loaded)
     return loaded
+
+
+def _apply_overrides(scenario: Scenario, world: World, path: Path, lines: dict[tuple, int]) -> World:
+    """The world with the scenario's ``placements`` and ``attributes`` applied."""
+    if not scenario.placements and not scenario.attributes:
+        return world
+    objects = {o.id: o for o in world.objects}
+    furniture = {f.id: f for f in world.furniture}
+    agents = {scenario.agents.robot.id} | {h.id for h in scenario.agents.humans}
+    problems = []
+    new_objects = []
+    for o in world.objects:
+        upd = {}
+        if o.id in scenario.placements:
+            upd["at"] = scenario.placements[o.id]
+        if o.id in scenario.attributes:
+            upd["attributes"] = {**o.attributes, **scenario.attributes[o.id]}
+        new_objects.append(o.model_copy(update=upd) if upd else o)
+    new_furniture = [f.model_copy(update={"attributes": {**f.attributes, **scenario.attributes[f.id]}})
+                     if f.id in scenario.attributes else f for f in world.furniture]
+    for oid, pl in scenario.placements.items():
+        if oid not in objects:
+            problems.append((("placements", oid), f"placements.{oid}", f"unknown object '{oid}'"))
+        ref = pl.on or pl.inside
+        if ref is not None and ref not in objects and ref not in furniture:
+            problems.append((("placements", oid), f"placements.{oid}", f"unknown support or container '{ref}'"))
+        if pl.held_by is not None and pl.held_by not in agents:
+            problems.append((("placements", oid), f"placements.{oid}.held_by", f"unknown agent '{pl.held_by}'"))
+    for eid in scenario.attributes:
+        if eid not in objects and eid not in furniture:
+            problems.append((("attributes", eid), f"attributes.{eid}", f"unknown entity '{eid}'"))
+    if problems:
+        msgs = [f"{path}:{_line_for(loc, lines)}: {f}: {m}" for loc, f, m in problems]
+        raise ScenarioError(msgs[0] if len(msgs) == 1 else f"{len(msgs)} problems:\n  " + "\n  ".join(msgs),
+                            path=path, line=_line_for(problems[0][0], lines), field_path=problems[0][1], problems=msgs)
+    return world.model_copy(update={"objects": new_objects, "furniture": new_furniture})
 
 
 def _check_references(ls: LoadedScenario) -> None:

@@ -192,3 +192,24 @@ def test_unknown_scenario_name_lists_the_known_ones():
 def test_yes_and_on_are_not_booleans(tmp_path):
     ls = load_scenario("sally_anne")
     assert ls.world.objects[0].at.on == "small_table"
+
+
+def test_scenario_placements_and_attributes_override_the_world(tmp_path):
+    text = SALLY.replace("timeline:", "placements:\n  ball: {held_by: anne}\nattributes:\n  box: {temperature: hot}\ntimeline:", 1)
+    ls = load_scenario(write(tmp_path, text))
+    ball = next(o for o in ls.world.objects if o.id == "ball")
+    assert ball.at.held_by == "anne"
+    assert next(o for o in ls.world.objects if o.id == "box").attributes["temperature"] == "hot"
+    bad = text.replace("ball: {held_by: anne}", "ball: {held_by: zed}")
+    with pytest.raises(ScenarioError) as err:
+        load_scenario(write(tmp_path, bad, "bad.yaml"))
+    assert "unknown agent 'zed'" in str(err.value) and err.value.line == line_of(bad, "ball: {held_by: zed}")
+
+
+def test_a_held_placement_starts_in_the_hand(tmp_path):
+    from sim.core import Simulator
+
+    text = SALLY.replace("timeline:", "placements:\n  ball: {held_by: anne}\ntimeline:", 1)
+    with Simulator(load_scenario(write(tmp_path, text))) as sim:
+        ents = {e.id: e for e in sim.step().frame.entities}
+    assert ents["ball"].held_by == "anne"
