@@ -17,9 +17,11 @@
 Visibility is the field of view from the head pose plus occlusion by ray casting against the
 pybullet model (:mod:`.geometry`): five rays per target, visible when at least
 ``min_visible_fraction`` of them reach it. Reachability is arm reach from the shoulder to the
-target's nearest point plus an unobstructed straight path (two rays) from the shoulder; this
-replaces the inverse kinematics of the thesis (documented in ``docs/observer.md``). Agents outside
-every room have left the scene and perceive nothing.
+target's nearest point plus an unobstructed path from the shoulder: straight to the target's
+centre or top, or over it (up 25 cm above its top, then down), so that what lies in an open basket
+is reachable and what lies under a lid is not. This replaces the inverse kinematics of the thesis
+(deviation documented in ``docs/observer.md``). Agents outside every room have left the scene and
+perceive nothing.
 """
 
 from __future__ import annotations
@@ -223,11 +225,11 @@ class SituationAssessment:
         visible = self._visibility(agents, objects)
         reachable = self._reachability(agents, objects)
         for aid, seen in visible.items():
-            for eid in seen:
+            for eid in sorted(seen):  # sorted: set order varies between processes (hash seed)
                 if eid != aid and eid not in self.locations and not eid.startswith("room:"):
                     raw[(eid, f"isVisibleBy:{aid}")] = True
         for aid, ents in reachable.items():
-            for eid in ents:
+            for eid in sorted(ents):
                 raw[(eid, f"isReachableBy:{aid}")] = True
         self._distance_facts(agents, objects, raw)
         self._area_facts(agents, raw)
@@ -258,26 +260,24 @@ class SituationAssessment:
         return out
 
     # -- placement: isOn, isIn, isAt, isNextTo, hasObject ----------------------------------------
-    def _container_of(self, b: Body, containers: list[Body]) -> Body | None:
-        best = None
-        for c in containers:
-            if c.id == b.id or c.half[0] * c.half[1] <= b.half[0] * b.half[1] * 0.5:
-                continue
-            if c.inside(b.position, wall=0.0) and b.bottom >= c.bottom - 0.02 and b.position[2] <= c.top:
-                if best is None or c.half[0] * c.half[1] < best.half[0] * best.half[1]:
-                    best = c
-        return best
+    @staticmethod
+    def _in_container_mask(o: dict, c: dict) -> np.ndarray:
+        """(objects x containers): the object's centre is inside the container's box, its bottom
+        not below the container's floor, and the container is clearly bigger than the object."""
+        lx, ly, dz = _local(o["pos"], c)
+        return ((np.abs(lx) <= c["half"][None, :, 0]) & (np.abs(ly) <= c["half"][None, :, 1])
+                & (dz >= -c["half"][None, :, 2]) & (dz <= c["half"][None, :, 2] + 0.02)
+                & (o["bottom"][:, None] >= c["bottom"][None, :] - 0.02)
+                & (c["area"][None, :] > 0.5 * o["area"][:, None]) & o["other"](c))
 
-    def _support_of(self, b: Body, surfaces: list[Body]) -> Body | None:
+    def _on_surface_mask(self, o: dict, s: dict) -> np.ndarray:
+        """(objects x surfaces): the object's bottom within ``on_tolerance`` of the surface's top and
+        its centre over the surface's footprint (2 cm margin)."""
         tol = self.params.on_tolerance
-        best = None
-        for s in surfaces:
-            if s.id == b.id:
-                continue
-            if s.top - tol <= b.bottom <= s.top + tol and s.contains_xy(b.position, margin=0.02):
-                if best is None or abs(b.bottom - s.top) < abs(b.bottom - best.top):
-                    best = s
-        return best
+        lx, ly, _ = _local(o["pos"], s)
+        gap = o["bottom"][:, None] - s["top"][None, :]
+        return ((np.abs(lx) <= s["half"][None, :, 0] + 0.02) & (np.abs(ly) <= s["half"][None, :, 1] + 0.02)
+                & (np.abs(gap) <= tol) & o["other"](s))
 
     def _location_at(self, p: Vec) -> str:
         best, bd = NONE, math.inf
@@ -293,25 +293,26 @@ class SituationAssessment:
         surfaces = [b for b in objects if b.surface]
         on: dict[str, str] = {}
         inside: dict[str, str] = {}
-        for b in objects:
-            if b.kind != "object":
-                continue
-            holder = self._held.get(b.id)
-            if holder:
+        movable = [b for b in objects if b.kind == "object"]
+        free = [b for b in movable if not self._held.get(b.id)]
+        cont = _best_holder(free, containers, self._in_container_mask)
+        supp = _best_holder(free, surfaces, self._on_surface_mask, by_gap=True)
+        for b in movable:
+            if self._held.get(b.id):
                 raw[(b.id, "isOn")] = NONE
                 raw[(b.id, "isIn")] = NONE
-                continue
-            c = self._container_of(b, containers)
+        for i, b in enumerate(free):
+            c = cont[i]
             if c is not None:
                 inside[b.id] = c.id
                 raw[(b.id, "isIn")] = c.id
                 raw[(b.id, "isOn")] = NONE
                 continue
             raw[(b.id, "isIn")] = NONE
-            s = self._support_of(b, surfaces)
-            raw[(b.id, "isOn")] = s.id if s else NONE
-            if s:
-                on[b.id] = s.id
+            sup = supp[i]
+            raw[(b.id, "isOn")] = sup.id if sup else NONE
+            if sup:
+                on[b.id] = sup.id
         cache: dict[str, str] = {}
 
         def loc_of(eid: str, depth: int = 0) -> str:
@@ -688,6 +689,39 @@ class SituationAssessment:
 
 
 AGENT_OFFSET = 0.3
+
+
+def _arrays(bodies: list[Body]) -> dict:
+    pos = np.array([b.position for b in bodies], dtype=float).reshape(-1, 3)
+    half = np.array([b.half for b in bodies], dtype=float).reshape(-1, 3)
+    ids = np.array([b.id for b in bodies], dtype=object)
+    return {"pos": pos, "half": half, "yaw": np.array([b.yaw for b in bodies], dtype=float),
+            "bottom": pos[:, 2] - half[:, 2], "top": pos[:, 2] + half[:, 2], "area": half[:, 0] * half[:, 1],
+            "ids": ids, "other": lambda h: ids[:, None] != h["ids"][None, :]}
+
+
+def _local(points: np.ndarray, h: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Points (N,3) in each holder's frame: (N, H) arrays of x, y and z offsets."""
+    d = points[:, None, :] - h["pos"][None, :, :]
+    c, s = np.cos(-h["yaw"])[None, :], np.sin(-h["yaw"])[None, :]
+    return c * d[..., 0] - s * d[..., 1], s * d[..., 0] + c * d[..., 1], d[..., 2]
+
+
+def _best_holder(objects: list[Body], holders: list[Body], mask_of, by_gap: bool = False) -> list[Body | None]:
+    """For each object, the holder (container or surface) the mask admits: the smallest container,
+    or the surface whose top is nearest to the object's bottom."""
+    if not objects or not holders:
+        return [None] * len(objects)
+    o, h = _arrays(objects), _arrays(holders)
+    mask = mask_of(o, h)
+    if by_gap:
+        score = np.abs(o["bottom"][:, None] - h["top"][None, :])
+    else:
+        score = np.broadcast_to(h["area"][None, :], mask.shape)
+    score = np.where(mask, score, np.inf)
+    best = np.argmin(score, axis=1)
+    ok = mask[np.arange(len(objects)), best]
+    return [holders[j] if k else None for j, k in zip(best, ok)]
 SAMPLES = 5
 
 

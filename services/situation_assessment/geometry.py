@@ -224,20 +224,6 @@ class GeometryScene:
             out.extend(self.by_uid.get(r[0]) if r[0] >= 0 else None for r in res)
         return out
 
-    def sample_points(self, body_id: str, eye: Vec) -> list[Vec]:
-        """Points of a body to cast visibility rays at: centre, left/right and top/bottom of it as
-        seen from ``eye`` (60% of its extents)."""
-        b = self.bodies[body_id]
-        cx, cy, cz = b.position
-        dx, dy = cx - eye[0], cy - eye[1]
-        n = math.hypot(dx, dy) or 1.0
-        lx, ly = -dy / n, dx / n
-        lateral = 0.6 * max(abs(b.half[0] * (lx * math.cos(b.yaw) + ly * math.sin(b.yaw))),
-                            abs(b.half[1] * (-lx * math.sin(b.yaw) + ly * math.cos(b.yaw))), 0.01)
-        vz = 0.6 * b.half[2]
-        return [(cx, cy, cz), (cx + lx * lateral, cy + ly * lateral, cz), (cx - lx * lateral, cy - ly * lateral, cz),
-                (cx, cy, cz + vz), (cx, cy, cz - vz)]
-
     def close(self) -> None:
         if self.client is not None and self.client >= 0:
             try:

@@ -1,0 +1,91 @@
+"""The adapters on a FakeBus: a full tick through both services, odd input, and the bench suite."""
+
+from __future__ import annotations
+
+import math
+
+from helpers import agent, ent
+from hri.bus import FakeBus, FakeNetwork
+from hri.service import TickGate
+from hri.settings import load
+from schemas.actions import DetectedAction
+from schemas.enums import EntityKind
+from schemas.perception import Clock, EntityFrame
+from services.belief_management.adapter import BeliefManagementService
+from services.situation_assessment.adapter import SituationAssessmentService
+
+
+def _stack(tmp_path):
+    net = FakeNetwork()
+    settings = load(data_dir=tmp_path, scenario="sally_anne")
+    sa, bm = SituationAssessmentService(settings), BeliefManagementService(settings)
+    sa_bus, bm_bus = FakeBus("situation_assessment", network=net), FakeBus("belief_management", network=net)
+    sa.setup(sa_bus)
+    bm.setup(bm_bus)
+    TickGate(sa_bus, "situation_assessment", sa.on_tick)
+    TickGate(bm_bus, "belief_management", bm.on_tick)
+    return net, sa, bm, FakeBus("sim", network=net)
+
+
+def _sally_frame(tick, sally_xy=(2.2, 2.0)):
+    from sim.loader import load_scenario
+
+    w = load_scenario("sally_anne").world
+    ents = agent("sally", sally_xy, 0.8) + agent("anne", (4.4, 3.8), math.pi) + \
+        agent("robot", (3.0, 0.4), math.pi / 2, kind=EntityKind.ROBOT)
+    table = next(f for f in w.furniture if f.id == "small_table")
+    ents.append(ent("small_table", EntityKind.FURNITURE, (3.0, 3.0, table.shape.size[2] / 2)))
+    ents.append(ent("ball", EntityKind.OBJECT, (3.0, 3.0, table.shape.size[2] + 0.06)))
+    ents.append(ent("basket", EntityKind.OBJECT, (1.2, 1.2, 0.15)))
+    ents.append(ent("box", EntityKind.OBJECT, (4.8, 1.2, 0.175), attributes={"isOpen": False}))
+    return EntityFrame(tick=tick, entities=ents)
+
+
+def test_one_tick_through_both_services(tmp_path):
+    net, sa, bm, sim = _stack(tmp_path)
+    sim.publish("perception/entities", _sally_frame(0), stamp=0.0)
+    sim.publish("clock", Clock(tick=0, time=0.0, dt=0.05), stamp=0.0)
+    facts = net.messages("world/facts")
+    assert len(facts) == 1 and ("ball", "isOn") in {(f.subject, f.predicate) for f in facts[0].facts}
+    beliefs = {m.agent: m for m in net.messages("beliefs/{agent}")}
+    assert set(beliefs) == {"robot", "sally", "anne"}
+    robot = {(f.subject, f.predicate): f.value for f in beliefs["robot"].facts}
+    assert robot[("ball", "isOn")] == "small_table"
+    assert {m.agent for m in net.messages("beliefs/{agent}/divergences")} == {"sally", "anne"}
+    sa.terminate()
+    bm.terminate()
+
+
+def test_odd_input_does_not_stop_the_services(tmp_path):
+    net, sa, bm, sim = _stack(tmp_path)
+    odd = _sally_frame(0)
+    odd.entities.append(ent("ghost.head", EntityKind.BODY_PART, (1.0, 1.0, 1.6), parent="ghost", part="head"))
+    odd.entities.append(ent("mystery", EntityKind.OBJECT, (2.0, 2.0, 0.3)))
+    sim.publish("perception/entities", odd, stamp=0.0)
+    sim.publish("actions/ground_truth", DetectedAction(action_id="x", agent="nobody", action="teleport",
+                                                       target="nowhere", ground_truth=True), stamp=0.0)
+    sim.publish("clock", Clock(tick=0, time=0.0, dt=0.05), stamp=0.0)
+    facts = net.messages("world/facts")
+    assert facts and ("mystery", "isOn") in {(f.subject, f.predicate) for f in facts[0].facts}
+    assert net.messages("beliefs/{agent}")
+    sim.publish_raw("hri/world/facts", b'{"not": "a frame"}')
+    assert bm.bus.stats.dropped
+    sa.terminate()
+    bm.terminate()
+
+
+def test_bench_suite_reports_both_metrics(monkeypatch):
+    from hri.bench import observer
+
+    monkeypatch.setattr(observer, "SIZES", (10, 20))
+    monkeypatch.setattr(observer, "HUMANS", (1, 2))
+
+    class Args:
+        quick = True
+
+    results = observer.run(Args())
+    names = {r.metric for r in results}
+    assert names == {"sa_tick_ms", "belief_update_ms"}
+    assert all(r.value > 0 and r.params["entities"] in (10, 20) for r in results)
+    base = [r for r in results if r.params["entities"] == 10 and r.params["humans"] == 1]
+    assert all(abs(r.ratio - 1.0) < 1e-9 for r in base)
