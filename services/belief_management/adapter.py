@@ -54,6 +54,7 @@ class BeliefManagementService(Service):
             self.core.restore(models, self.db.presence())
             log.info("continuing from %s (stamp %s)", self.db.path, self.db.last_stamp())
         self.fresh = True
+        self.last_t: float | None = None
         self.frame: FactFrame | None = None
         self.pending: list[DetectedAction] = []
         self.done_tick = -1
@@ -78,17 +79,18 @@ class BeliefManagementService(Service):
     # -- the tick -----------------------------------------------------------------------------------
     def on_tick(self, clock: Clock) -> None:
         t = clock.time
-        if self.fresh:
-            self.fresh = False
-            last = self.db.last_stamp()
-            if last is not None and t + 1e-6 < last:
-                log.info("stamp %.3f is before the Database's %.3f: a new run; starting from empty models", t, last)
-                self.db.reset()
-                self.core.models = {a: {} for a in self.core.models}
-                self.core.version = {a: v + 1 for a, v in self.core.version.items()}
-                self.core.initialised = False
+        last = self.db.last_stamp() if self.fresh else self.last_t
+        self.fresh = False
+        if last is not None and t + 1e-6 < last:
+            log.info("stamp %.3f is before the last one (%.3f): a new run; starting from empty models", t, last)
+            self.new_run()
+        self.last_t = t
         actions, self.pending = self.pending, []
         for a in sorted(actions, key=lambda a: (a.ended if a.ended is not None else t, a.action_id)):
+            if a.agent not in self.core.models:
+                self.bus.diagnose(f"action {a.action_id} ({a.action}) names unknown agent '{a.agent}'; "
+                                  f"agents: {', '.join(sorted(self.core.models))}", key="actions")
+                continue
             self.core.apply_action(a, self.frame, t)
         frame = self.frame
         if frame is not None and frame.tick != self.done_tick:
@@ -96,6 +98,15 @@ class BeliefManagementService(Service):
             self.done_tick = frame.tick
         self.db.apply(self.core.take_changes(), t, present=dict(self.core.present))
         self.publish(t)
+
+    def new_run(self) -> None:
+        """Time went backwards (a new run in the same data directory): forget every model."""
+        self.db.reset()
+        self.core.models = {a: {} for a in self.core.models}
+        self.core.version = {a: v + 1 for a, v in self.core.version.items()}
+        self.core.initialised = False
+        self.core.take_changes()
+        self.done_tick = -1
 
     def publish(self, t: float) -> None:
         for agent in sorted(self.core.models):

@@ -68,6 +68,8 @@ def test_odd_input_does_not_stop_the_services(tmp_path):
     facts = net.messages("world/facts")
     assert facts and ("mystery", "isOn") in {(f.subject, f.predicate) for f in facts[0].facts}
     assert net.messages("beliefs/{agent}")
+    assert "nobody" not in {m.agent for m in net.messages("beliefs/{agent}")}
+    assert any("unknown agent 'nobody'" in d.reason for d in net.messages("diagnostics/{service}"))
     sim.publish_raw("hri/world/facts", b'{"not": "a frame"}')
     assert bm.bus.stats.dropped
     sa.terminate()
@@ -89,3 +91,23 @@ def test_bench_suite_reports_both_metrics(monkeypatch):
     assert all(r.value > 0 and r.params["entities"] in (10, 20) for r in results)
     base = [r for r in results if r.params["entities"] == 10 and r.params["humans"] == 1]
     assert all(abs(r.ratio - 1.0) < 1e-9 for r in base)
+
+
+def test_a_new_run_in_the_same_data_dir_starts_from_empty_models(tmp_path):
+    net, sa, bm, sim = _stack(tmp_path)
+    for k in range(3):
+        sim.publish("perception/entities", _sally_frame(k), stamp=k * 0.05)
+        sim.publish("clock", Clock(tick=k, time=k * 0.05, dt=0.05), stamp=k * 0.05)
+    assert bm.db.last_stamp() == 0.1 and bm.db.current("sally")
+    sa.terminate()
+    bm.terminate()
+    net, sa, bm, sim = _stack(tmp_path)  # restarted processes: the models are back
+    assert bm.core.models["sally"]
+    frame = _sally_frame(0, sally_xy=(-5.0, 2.0))  # but time starts again: a new run; Sally is outside
+    sim.publish("perception/entities", frame, stamp=0.0)
+    sim.publish("clock", Clock(tick=0, time=0.0, dt=0.05), stamp=0.0)
+    assert bm.db.last_stamp() == 0.0
+    assert bm.db.current("sally") == [] and bm.core.models["sally"] == {}
+    assert bm.db.current("robot")
+    sa.terminate()
+    bm.terminate()
