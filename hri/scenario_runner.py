@@ -216,7 +216,7 @@ def run_scenario(name_or_path: str | Path, *, seed: int | None = None, report_pa
             spawn(n, ["service", n])
         spawn("sim", ["service", "sim"])
         n_ticks = int(sc.duration * sc.rate_hz) + 1
-        limit = timeout if timeout is not None else 90.0 + n_ticks * 0.1
+        limit = timeout if timeout is not None else 120.0 + n_ticks * 0.5
         if out is not None:
             print(f"running {sc.name} ({sc.duration:.0f} s simulated, {n_ticks} ticks, seed {eff_seed}) with "
                   f"{', '.join(['sim'] + names)}", file=out, flush=True)

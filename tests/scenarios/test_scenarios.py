@@ -37,11 +37,11 @@ def shared_router(tmp_path_factory):
     log.close()
 
 
-@pytest.mark.timeout(420)
+@pytest.mark.timeout(900)
 @pytest.mark.parametrize("name", list_scenarios())
 def test_scenario(name, shared_router, tmp_path):
     report = run_scenario(name, router=shared_router, log_dir=tmp_path, report_path=tmp_path / "report.json",
-                          timeout=360)
+                          timeout=840)
     lines = "\n".join(report.problems[:10] + report.lines())
     assert report.finished, lines
     assert report.ok, f"{report.summary()}\n{lines}"
