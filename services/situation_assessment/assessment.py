@@ -477,7 +477,7 @@ class SituationAssessment:
                 L = np.linalg.norm(dd, axis=1, keepdims=True)
                 L[L < 1e-9] = 1e-9
                 first = len(starts)
-                starts.extend((eye + dd * (np.minimum(0.3, L / 2) / L)).tolist())
+                starts.extend((eye + dd * self._start_fraction(aid, eye, dd, L)).tolist())
                 ends.extend((eye + dd * ((L + 0.02) / L)).tolist())
                 jobs.append((aid, b.id, first, len(sel)))
             for lid, loc in self.locations.items():
@@ -488,7 +488,7 @@ class SituationAssessment:
                     continue
                 if self._in_fov(a, p):
                     jobs.append((aid, lid, len(starts), 1))
-                    starts.append(_offset(a.eye, p, 0.3))
+                    starts.append(self._ray_start(aid, a.eye, p))
                     ends.append(p)
         hits = self.scene.cast(starts, ends)
         seen: dict[str, set[str]] = {aid: {aid} for aid, a in agents.items() if a.present}
@@ -512,6 +512,32 @@ class SituationAssessment:
                 seen[aid].add(agents[aid].room)
         return seen
 
+    def _start_fraction(self, aid: str, origin: np.ndarray, d: np.ndarray, L: np.ndarray) -> np.ndarray:
+        """Where rays from an agent's eye or shoulder start, as fractions of ``d`` (N,3): 30 cm out
+        (never past half-way), and for a ray going down through the top of the agent's own torso,
+        just inside it, so that the agent does not occlude its own view of what is at its feet
+        (a ray starting inside a body does not hit it)."""
+        frac = np.minimum(AGENT_OFFSET, L / 2) / L
+        torso = self.scene.bodies.get(aid)
+        if torso is None:
+            return frac
+        down = d[:, 2] < -1e-9
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(down, (origin[2] - torso.top) / -d[:, 2], -1.0)
+        px = origin[0] + d[:, 0] * t - torso.position[0]
+        py = origin[1] + d[:, 1] * t - torso.position[1]
+        enters = down & (t >= 0) & (t <= 1) & (np.hypot(px, py) <= torso.half[0])
+        inside = t + 0.03 / L[:, 0]
+        return np.where(enters[:, None], np.maximum(frac, inside[:, None]), frac)
+
+    def _ray_start(self, aid: str, origin: Vec, end: Vec) -> Vec:
+        o = np.asarray(origin, dtype=float)
+        d = np.asarray(end, dtype=float)[None, :] - o
+        L = np.linalg.norm(d, axis=1, keepdims=True)
+        if L[0, 0] < 1e-9:
+            return origin
+        return tuple((o + d * self._start_fraction(aid, o, d, L))[0].tolist())
+
     def _inside_views(self, agents: dict[str, AgentState], visible: dict[str, set[str]],
                       raw: dict[tuple[str, str], Value]) -> dict[str, set[str]]:
         """Containers whose inside each agent sees: visible, and open with a clear ray to the inner
@@ -529,7 +555,7 @@ class SituationAssessment:
                     out[aid].add(eid)
                 elif b.is_open:
                     floor = (b.position[0], b.position[1], b.bottom + 0.04)
-                    starts.append(_offset(agents[aid].eye, floor, 0.3))
+                    starts.append(self._ray_start(aid, agents[aid].eye, floor))
                     ends.append(floor)
                     jobs.append((aid, eid))
         for (aid, eid), hit in zip(jobs, self.scene.cast(starts, ends)):
@@ -557,9 +583,9 @@ class SituationAssessment:
                 above = (top[0], top[1], top[2] + 0.25)
                 first = len(starts)
                 for p in (b.position, top):
-                    starts.append(_offset(shoulder, p, AGENT_OFFSET))
+                    starts.append(self._ray_start(aid, shoulder, p))
                     ends.append(_beyond(shoulder, p, 0.02))
-                starts += [_offset(shoulder, above, AGENT_OFFSET), above]  # over the rim, then down
+                starts += [self._ray_start(aid, shoulder, above), above]  # over the rim, then down
                 ends += [above, _beyond(above, top, 0.02)]
                 jobs.append((aid, b.id, first))
         hits = self.scene.cast(starts, ends)
@@ -727,15 +753,6 @@ SAMPLES = 5
 
 def _dist(a: Vec, b: Vec) -> float:
     return math.sqrt((a[0] - b[0]) ** 2 + (a[1] - b[1]) ** 2 + (a[2] - b[2]) ** 2)
-
-
-def _offset(start: Vec, end: Vec, d: float) -> Vec:
-    """``start`` moved ``d`` toward ``end`` (clears the viewer's own torso), never past half-way."""
-    L = _dist(start, end)
-    if L < 1e-9:
-        return start
-    k = min(d, L / 2) / L
-    return (start[0] + (end[0] - start[0]) * k, start[1] + (end[1] - start[1]) * k, start[2] + (end[2] - start[2]) * k)
 
 
 def _beyond(start: Vec, end: Vec, d: float) -> Vec:
