@@ -124,6 +124,7 @@ class SituationAssessment:
         self._held: dict[str, str] = {}
         self._see_inside: dict[str, set[str]] = {}
         self._loc_rooms: dict[str, str | None] = {}
+        self._touches: set[tuple[str, str]] = set()
         self._obs_cache: dict[str, Observability] = {}
         self._observability = {a: attr.observability for a, attr in self.domain.attributes.items()}
         for a in self.agents.values():
@@ -214,9 +215,12 @@ class SituationAssessment:
         return agents, things
 
     # -- the tick -----------------------------------------------------------------------------
-    def assess(self, frame: EntityFrame, stamp: float | None = None) -> FactFrame:
-        """Facts and per-agent perception of one frame (stamp: the frame's simulation time)."""
+    def assess(self, frame: EntityFrame, stamp: float | None = None,
+               touches: set[tuple[str, str]] | frozenset = frozenset()) -> FactFrame:
+        """Facts and per-agent perception of one frame (stamp: the frame's simulation time).
+        ``touches``: ``(agent, entity)`` touch events of this tick, for the ``touch`` rule."""
         t = stamp if stamp is not None else (frame.header.stamp if frame.header else 0.0)
+        self._touches = set(touches)
         agents, things = self._update_scene(frame)
         raw: dict[tuple[str, str], Value] = {}
         objects = [b for b in self.scene.bodies.values() if b.kind in ("object", "furniture")]
@@ -696,7 +700,7 @@ class SituationAssessment:
                 preds = candidates
                 cont = raw.get((eid, "isIn"))
                 cbody = self.scene.bodies.get(cont) if isinstance(cont, str) and cont != NONE else None
-                touching = self._held.get(eid) == aid or (
+                touching = self._held.get(eid) == aid or (aid, eid) in self._touches or (
                     a.hand is not None and b is not None and _dist(b.closest_point(a.hand), a.hand) <= self.params.touch_distance)
                 out = []
                 for pred in sorted(preds):

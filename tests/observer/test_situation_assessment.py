@@ -149,6 +149,11 @@ def test_touch_rule_for_temperature(sa):
     ff = sa.assess(frame(1, agent("greg", (2.0, 2.2), math.pi / 2, hand=on_table(-0.3, -0.06, 0.05)),
                          attributes=obj_attrs), 0.05)
     assert "temperature" in ff.perceived_attributes["greg"]["cup"]
+    ff = sa.assess(frame(2, agent("greg", (2.0, 2.2), math.pi / 2), attributes=obj_attrs), 0.1,
+                   touches={("greg", "cup")})  # a touch event of the simulator
+    assert "temperature" in ff.perceived_attributes["greg"]["cup"]
+    ff = sa.assess(frame(3, agent("greg", (2.0, 2.2), math.pi / 2), attributes=obj_attrs), 0.15)
+    assert "temperature" not in ff.perceived_attributes["greg"]["cup"]
 
 
 def test_activity_areas_information_screen_and_robot_area(sa):
