@@ -210,10 +210,13 @@ class WorldState:
         margin = agent.radius + 0.08
         point = self.point_of(target)
         base = target.split(".", 1)[0]
+        held = self.objects.get(base)
+        if held is not None and held.relation == "held" and held.parent in self.agents and held.parent != agent.id:
+            base = held.parent  # an object in someone's hand: go to that agent
         fp = None if base in self.agents else self.support_footprint(target)
         obstacles = [o for o in self.obstacles() if fp is None or o.id != fp.id]
         if fp is None:
-            standoff = 0.8 if base in self.agents else 0.0
+            standoff = (0.55 if base != target.split(".", 1)[0] or "." in target else 0.8) if base in self.agents else 0.0
             if base in self.locations and not reach:
                 goal = (point[0], point[1])
                 for o in obstacles:

@@ -276,3 +276,21 @@ def test_robot_gripper_touch_is_an_event(robot):
         events += robot.sim.step().events
     touches = [e for e in events if e.kind.value == "touch" and e.agent == "robot"]
     assert [e.target for e in touches].count("ball") == 1
+
+
+def test_a_human_takes_what_the_robot_hands_over(robot):
+    sim = robot.sim
+    robot.until(robot.send(K.MOVE_TO, target="ball"))
+    robot.until(robot.send(K.REACH, target="ball"))
+    robot.until(robot.send(K.GRASP))
+    robot.until(robot.send(K.HANDOVER, target="sally"))
+    from schemas.scenario import Step
+    from sim.timeline import Timeline
+
+    sim.timeline = Timeline(sim, [Step(agent="sally", do="take", object="ball")])
+    for _ in range(300):
+        out = sim.step()
+    ents = {e.id: e for e in out.frame.entities}
+    assert ents["ball"].held_by == "sally" and sim.robot.holding is None
+    s, r = ents["sally"].pose.position, ents["robot"].pose.position
+    assert math.dist((s.x, s.y), (r.x, r.y)) > 0.5  # she did not walk into the robot
