@@ -179,14 +179,39 @@ def _unprocessable(errors: list[dict]) -> JSONResponse:
     return JSONResponse(status_code=422, content={"detail": jsonable_encoder(clean), "message": _message(clean)})
 
 
-def _allowed(app: FastAPI, request: Request) -> list[str]:
+def _allowed(app, scope) -> list[str]:
     """Every method some route serves at this path (Starlette only reports the first route's)."""
     methods: set[str] = set()
     for route in app.router.routes:
-        match, _ = route.matches({**request.scope, "method": "GET"})
+        match, _ = route.matches({**scope, "method": "GET"})
         if match is not Match.NONE and getattr(route, "methods", None):
             methods |= set(route.methods)
     return sorted(methods)
+
+
+class _AccessLog:
+    """Plain ASGI middleware: logs method, path (never the query string) and status at debug
+    level, and lists every allowed method in the ``Allow`` header of a 405."""
+
+    def __init__(self, app) -> None:
+        self.app = app
+
+    async def __call__(self, scope, receive, send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+
+        async def send_wrapper(message) -> None:
+            if message["type"] == "http.response.start":
+                status = message["status"]
+                if status == 405:
+                    headers = [(k, v) for k, v in message.get("headers", []) if k.lower() != b"allow"]
+                    headers.append((b"allow", ", ".join(_allowed(scope["app"], scope)).encode()))
+                    message = {**message, "headers": headers}
+                log.debug("%s %s -> %d", scope["method"], scope["path"], status)
+            await send(message)
+
+        await self.app(scope, receive, send_wrapper)
 
 
 def create_app(bridge: Bridge, commander: Commander, context: UiContext | None = None, *,
@@ -230,13 +255,7 @@ def create_app(bridge: Bridge, commander: Commander, context: UiContext | None =
             errors = _goal_errors(errors, goal_names)
         return _unprocessable(errors)
 
-    @app.middleware("http")
-    async def _access_log(request: Request, call_next):
-        response = await call_next(request)
-        if response.status_code == 405:
-            response.headers["Allow"] = ", ".join(_allowed(app, request))
-        log.debug("%s %s -> %d", request.method, request.url.path, response.status_code)
-        return response
+    app.add_middleware(_AccessLog)
 
     def goal_error(exc: GoalError) -> JSONResponse:
         return _unprocessable([{"loc": list(exc.loc), "msg": exc.msg, "type": "value_error"}])
@@ -282,7 +301,7 @@ def create_app(bridge: Bridge, commander: Commander, context: UiContext | None =
     # -- commands -------------------------------------------------------------------------------
     Body = goal_body_for(context)
 
-    def post_goal(body):
+    async def post_goal(body):
         """Send a goal among the domain's goals (thesis 6.3.2)."""
         params = body.parameters if isinstance(body.parameters, dict) else body.parameters.model_dump()
         try:
@@ -310,27 +329,27 @@ def create_app(bridge: Bridge, commander: Commander, context: UiContext | None =
                   responses=errs)
 
     @app.post("/api/stop", **common)
-    def stop(body: CommandBody | None = None):  # type: ignore[valid-type]
+    async def stop(body: CommandBody | None = None):  # type: ignore[valid-type]
         """Stop the robot: has priority over everything; reaches ``robot/commands`` at once."""
         return _command(UiCommandKind.STOP, body)
 
     @app.post("/api/pause", **common)
-    def pause(body: CommandBody | None = None):  # type: ignore[valid-type]
+    async def pause(body: CommandBody | None = None):  # type: ignore[valid-type]
         """Pause the robot's current action."""
         return _command(UiCommandKind.PAUSE, body)
 
     @app.post("/api/resume", **common)
-    def resume(body: CommandBody | None = None):  # type: ignore[valid-type]
+    async def resume(body: CommandBody | None = None):  # type: ignore[valid-type]
         """Resume after a pause."""
         return _command(UiCommandKind.RESUME, body)
 
     @app.post("/api/answers", **{**common, "tags": ["dialogue"]})
-    def answer(body: AnswerBody):  # type: ignore[valid-type]
+    async def answer(body: AnswerBody):  # type: ignore[valid-type]
         """Answer a question of the robot, e.g. 'Do you need an explanation?' (thesis 10.5)."""
         return _command(UiCommandKind.ANSWER, body, question_id=body.question_id, answer=body.answer)
 
     @app.post("/api/goals/{goal_id}/cancel", **{**common, "tags": ["goals"]})
-    def cancel(goal_id: str, body: CommandBody | None = None):  # type: ignore[valid-type]
+    async def cancel(goal_id: str, body: CommandBody | None = None):  # type: ignore[valid-type]
         """Cancel a goal."""
         return _command(UiCommandKind.CANCEL_GOAL, body, goal_id=goal_id)
 

@@ -6,9 +6,11 @@ holds a bus client and drives Debian's Chromium with Playwright.
 * ``bus_to_browser_ms``: an utterance published on ``{ns}/speech`` by this process, until the
   dashboard's WebSocket handler has folded it into the page state (``HRI.trace``). Baseline: the
   same message reaching a plain bus subscriber in this process (the bus hop alone).
-* ``tap_to_bus_ms``: a tap on the tablet's Pause button (the click event's time stamp), until the
-  ``{ns}/ui/commands`` message reaches a bus subscriber in this process. Baseline: the same command
-  sent as ``POST /api/pause`` by an HTTP client in this process (the path without the browser).
+* ``tap_to_bus_ms``: a tap on the tablet's Pause button (the click event's time stamp, which
+  Chromium sets at the touch), until the ``{ns}/ui/commands`` message reaches a bus subscriber in
+  this process. ``touch_to_handler_ms`` is the part spent before the page's click handler runs
+  (Chromium's tap gesture). Baseline: the same command sent as ``POST /api/pause`` by an HTTP
+  client in this process (the path without the browser).
 
 Value is the median; ``params`` hold median, p99, min and n of both sides. Browser times are on
 the page's clock (``performance.timeOrigin + performance.now()``); its offset from this process's
@@ -190,6 +192,7 @@ def run(args) -> list[Result]:
                     taps.append(ui_rx[before])
                     time.sleep(0.01)
                 tap_times = tab.evaluate("HRI.taps.map(x => x.t)")[1:]
+                dispatch = tab.evaluate("HRI.taps.map(x => x.handler - x.t)")[1:]
                 t2b = [bus_t - (tap_t - toffset) for tap_t, bus_t in zip(tap_times, taps)]
                 ctx.close()
 
@@ -214,5 +217,6 @@ def run(args) -> list[Result]:
         Result("tap_to_bus_ms", median(t2b), "ms", baseline=median(http_base),
                params={**_stats(t2b), "baseline": {"what": "POST /api/pause from an HTTP client", **_stats(http_base)},
                        "page": "tablet (390x844 touch)", "control": "Pause",
+                       "touch_to_handler_ms": round(median(dispatch), 3),
                        "clock_offset_ms": round(toffset, 3), "clock_offset_error_ms": round(terr, 3)}),
     ]

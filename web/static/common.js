@@ -59,6 +59,7 @@ const HRI = (() => {
     for (const g of s.goals || []) state.goals[g.goal_id] = g;
     state.questions = {};
     for (const q of s.questions || []) state.questions[q.question_id] = q;
+    state.timelineTotal = state.timeline.length;
     bump("snapshot");
   }
 
@@ -102,6 +103,7 @@ const HRI = (() => {
     }
     if (key === "speech" && d.kind === "question" && d.question_id) state.questions[d.question_id] = d;
     if (TIMELINE.has(key)) {
+      state.timelineTotal = (state.timelineTotal || 0) + 1;
       state.timeline.push({ t: stamp, key, data: d });
       if (state.timeline.length > MAX_TIMELINE) state.timeline.shift();
     }
@@ -166,7 +168,7 @@ const HRI = (() => {
   }
 
   function tap(what, ev) {
-    if (tracing) taps.push({ what, t: ev && ev.timeStamp ? performance.timeOrigin + ev.timeStamp : now() });
+    if (tracing) taps.push({ what, t: ev && ev.timeStamp ? performance.timeOrigin + ev.timeStamp : now(), handler: now() });
   }
 
   return { api, connect, reconnect, state, el, fmt, token, setToken, trace, taps, tap, tracing };

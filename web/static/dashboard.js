@@ -280,12 +280,25 @@
     return [item.key, ""];
   }
 
-  function renderTimeline() {
-    const items = state.timeline.slice(-120).reverse();
-    $("timeline").replaceChildren(...items.map((it) => {
-      const [text, tag] = describe(it);
-      return el("li", { dataset: { key: it.key } }, el("span", { class: "t" }, fmt(it.t)), el("span", { class: "pill" }, tag), " ", text);
-    }));
+  const TIMELINE_SHOWN = 120;
+  let timelineShown = 0;  // state.timelineTotal when last drawn
+
+  function timelineItem(it) {
+    const [text, tag] = describe(it);
+    return el("li", { dataset: { key: it.key } }, el("span", { class: "t" }, fmt(it.t)), el("span", { class: "pill" }, tag), " ", text);
+  }
+
+  function renderTimeline(full) {
+    const box = $("timeline");
+    const total = state.timelineTotal || 0;
+    const fresh = total - timelineShown;
+    if (full || fresh > TIMELINE_SHOWN || fresh < 0) {
+      box.replaceChildren(...state.timeline.slice(-TIMELINE_SHOWN).reverse().map(timelineItem));
+    } else if (fresh > 0) {  // only the new entries: the cost does not grow with the history
+      box.prepend(...state.timeline.slice(-fresh).reverse().map(timelineItem));
+      while (box.childElementCount > TIMELINE_SHOWN) box.lastElementChild.remove();
+    }
+    timelineShown = total;
   }
 
   // -- main --------------------------------------------------------------------------------------
@@ -298,7 +311,9 @@
     if (changed("beliefs/{agent}", "beliefs/{agent}/divergences", "intentions/{human}/warnings")) renderBeliefs();
     if (changed("world/facts")) renderFacts();
     if (changed("intentions/{human}")) renderIntentions();
-    if (changed(...["actions/detected", "actions/ground_truth", "speech", "perception/events", "ui/commands", "goals/requests", "intentions/{human}/warnings"])) renderTimeline();
+    if (changed(...["actions/detected", "actions/ground_truth", "speech", "perception/events", "ui/commands", "goals/requests", "intentions/{human}/warnings"])) {
+      renderTimeline((state.versions.snapshot || 0) !== (seen.snapshot || 0));
+    }
     markSeen();
     document.body.dataset.renders = String((+document.body.dataset.renders || 0) + 1);
   }
