@@ -84,6 +84,8 @@ class RobotController:
                 self._finish(CommandState.SUCCEEDED, "")
             except SimError as exc:
                 self._finish(CommandState.FAILED, str(exc))
+            except Exception as exc:  # a bug must fail the command, not the simulator
+                self._finish(CommandState.FAILED, f"internal error: {type(exc).__name__}: {exc}")
         if r.head_target is not None and self.sim.state.known(r.head_target):
             r.update_head_target(self.sim.state.point_of(r.head_target), self.sim.dt)
         r.follow_rest()
@@ -136,6 +138,9 @@ class RobotController:
             motion = self._motion(c)
         except SimError as exc:
             self._report(c, CommandState.FAILED, str(exc))
+            return
+        except Exception as exc:
+            self._report(c, CommandState.FAILED, f"internal error: {type(exc).__name__}: {exc}")
             return
         if self.current is not None:
             cur = self.current

@@ -97,6 +97,8 @@ class Timeline:
             run.motion = self._motion(run)
         except SimError as exc:
             self._fail(run, t, str(exc))
+        except Exception as exc:
+            self._fail(run, t, f"internal error: {type(exc).__name__}: {exc}")
 
     def _tick(self, run: StepRun, t: float) -> None:
         assert run.motion is not None
@@ -108,6 +110,8 @@ class Timeline:
             self._completed(run, t)
         except SimError as exc:
             self._fail(run, t, str(exc))
+        except Exception as exc:  # a bug must fail the step, not the simulator
+            self._fail(run, t, f"internal error: {type(exc).__name__}: {exc}")
 
     def _fail(self, run: StepRun, t: float, reason: str) -> None:
         run.state = StepState.FAILED
