@@ -283,6 +283,9 @@ class ZenohBus(BaseBus):
         self._pub_lock = threading.Lock()
         self._decls: list[Any] = []
         self._token = None
+        self._typed_routes: tuple[_Route, ...] = ()
+        self._typed_cache: dict[str, tuple] = {}
+        self._shared_sub = None
 
     # -- publish ------------------------------------------------------------------------------
     def _publisher(self, key: str):
@@ -309,6 +312,14 @@ class ZenohBus(BaseBus):
 
     # -- subscribe ----------------------------------------------------------------------------
     def subscribe(self, template: str, handler: Handler, **params: str):
+        """Handle messages on ``template``'s keys, in the order this session received them.
+
+        All typed subscriptions of a bus share ONE Zenoh subscriber on ``{ns}/**`` and are
+        dispatched here: zenoh-python does not keep the arrival order between two subscribers of
+        one session (a small message can reach its callback before a larger one published
+        earlier by the same peer), which would break the lockstep rule that an upstream's ack
+        arrives after its data (architecture 4; found by ``hri replay --check``).
+        """
         expr = self._expr(template, params)
 
         def deliver(key: str, payload: bytes) -> None:
@@ -319,14 +330,30 @@ class ZenohBus(BaseBus):
                     self.stamp = msg.header.stamp
                 handler(msg, where)
 
-        submit = self.worker.submit
+        route = _Route(expr, deliver, self)
+        with self._pub_lock:
+            self._typed_routes = self._typed_routes + (route,)
+            self._typed_cache = {}
+            if self._shared_sub is None:
+                self._shared_sub = self.session.declare_subscriber(f"{self.ns}/**", self._on_shared_sample)
+                self._decls.append(self._shared_sub)
+        return route
 
-        def on_sample(sample) -> None:
-            submit(deliver, str(sample.key_expr), sample.payload.to_bytes())
+    def _on_shared_sample(self, sample) -> None:
+        key = str(sample.key_expr)
+        targets = self._typed_cache.get(key)
+        if targets is None:
+            targets = tuple(r.deliver for r in self._typed_routes if keyexpr_intersects(r.expr, key))
+            self._typed_cache[key] = targets
+        if targets:
+            payload = sample.payload.to_bytes()
+            for deliver in targets:
+                self.worker.submit(deliver, key, payload)
 
-        sub = self.session.declare_subscriber(expr, on_sample)
-        self._decls.append(sub)
-        return sub
+    def _unroute(self, route: "_Route") -> None:
+        with self._pub_lock:
+            self._typed_routes = tuple(r for r in self._typed_routes if r is not route)
+            self._typed_cache = {}
 
     def subscribe_raw(self, expr: str, handler: RawHandler, *, in_worker: bool = False):
         """Every sample under ``expr`` as (key, bytes, receive time); for the recorder."""
@@ -434,6 +461,7 @@ class ZenohBus(BaseBus):
             except Exception:
                 pass
         self._decls.clear()
+        self._shared_sub = None
         if self._token is not None:
             try:
                 self._token.undeclare()
@@ -449,6 +477,18 @@ class ZenohBus(BaseBus):
         self.worker.stop()
         if self._own_session:
             self.session.close()
+
+
+@dataclass(eq=False)
+class _Route:
+    """One typed subscription of a :class:`ZenohBus` (``undeclare()`` removes it)."""
+
+    expr: str
+    deliver: Callable[[str, bytes], None]
+    bus: "ZenohBus"
+
+    def undeclare(self) -> None:
+        self.bus._unroute(self)
 
 
 class FakeBus(BaseBus):
