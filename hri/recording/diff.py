@@ -46,7 +46,7 @@ def first_path(a: Any, b: Any, path: str = "") -> str | None:
             p = first_path(x, y, f"{path}[{i}]")
             if p is not None:
                 return p
-        return f"{path}[{min(len(a), len(b))}]" if len(a) != len(b) else None
+        return f"{path}[{min(len(a), len(b))}]".lstrip(".") if len(a) != len(b) else None
     if type(a) is not type(b) and not (isinstance(a, (int, float)) and isinstance(b, (int, float))):
         return path.lstrip(".") or "<message>"
     if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
