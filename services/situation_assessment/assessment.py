@@ -125,6 +125,7 @@ class SituationAssessment:
         self._see_inside: dict[str, set[str]] = {}
         self._loc_rooms: dict[str, str | None] = {}
         self._touches: set[tuple[str, str]] = set()
+        self._attr_cache: dict = {}
         self._obs_cache: dict[str, Observability] = {}
         self._observability = {a: attr.observability for a, attr in self.domain.attributes.items()}
         for a in self.agents.values():
@@ -432,9 +433,8 @@ class SituationAssessment:
     def _visibility(self, agents: dict[str, AgentState], objects: list[Body]) -> dict[str, set[str]]:
         """Field of view from the head pose, then occlusion: five rays per target (centre, left and
         right as seen from the eye, top, bottom), all agents' rays cast in one batch."""
-        starts: list[Vec] = []
-        ends: list[Vec] = []
-        jobs: list[tuple[str, str, int, int]] = []
+        jobs: list[tuple[str, str, list, list, int]] = []
+        need_object = max(1, math.ceil(self.params.min_visible_fraction * SAMPLES - 1e-9))
         seeables = objects + [self.scene.bodies[aid] for aid, a in agents.items() if a.present]
         m = len(seeables)
         if m:
@@ -471,19 +471,20 @@ class SituationAssessment:
             pitch = np.abs(np.arctan2(d[..., 2], np.hypot(d[..., 0], d[..., 1])) - gpitch)
             ok = (dist <= self.params.view_range) & (((h <= a.model.fov / 2) & (pitch <= a.model.vertical_fov / 2))
                                                      | (dist < 0.3))
+            flat_d = d.reshape(-1, 3)
+            flat_L = np.maximum(dist.reshape(-1, 1), 1e-9)
+            ray_from = (eye + flat_d * self._start_fraction(aid, eye, flat_d, flat_L)).reshape(m, SAMPLES, 3)
+            ray_to = (eye + flat_d * ((flat_L + 0.02) / flat_L)).reshape(m, SAMPLES, 3)
             for i, b in enumerate(seeables):
                 if b.id == aid or not ok[i].any():
                     continue
                 if self.rooms and rooms[i] is not None and rooms[i] != a.room and b.id not in self._held:
                     continue
-                sel = pts[i][ok[i]]
-                dd = sel - eye
-                L = np.linalg.norm(dd, axis=1, keepdims=True)
-                L[L < 1e-9] = 1e-9
-                first = len(starts)
-                starts.extend((eye + dd * self._start_fraction(aid, eye, dd, L)).tolist())
-                ends.extend((eye + dd * ((L + 0.02) / L)).tolist())
-                jobs.append((aid, b.id, first, len(sel)))
+                idx = np.flatnonzero(ok[i])
+                if is_agent[i] and ok[i][3]:
+                    idx = np.concatenate([[3], idx[idx != 3]])  # a person: the head first
+                need = 1 if is_agent[i] else need_object
+                jobs.append((aid, b.id, ray_from[i, idx].tolist(), ray_to[i, idx].tolist(), need))
             for lid, loc in self.locations.items():
                 if loc.furniture:
                     continue
@@ -491,19 +492,25 @@ class SituationAssessment:
                 if self.rooms and self._room_of_location(lid) not in (None, a.room):
                     continue
                 if self._in_fov(a, p):
-                    jobs.append((aid, lid, len(starts), 1))
-                    starts.append(self._ray_start(aid, a.eye, p))
-                    ends.append(p)
-        hits = self.scene.cast(starts, ends)
+                    jobs.append((aid, lid, [self._ray_start(aid, a.eye, p)], [p], 1))
         seen: dict[str, set[str]] = {aid: {aid} for aid, a in agents.items() if a.present}
-        for aid, tid, first, n in jobs:
-            if tid in self.locations:
-                if hits[first] is None:
-                    seen[aid].add(tid)
-                continue
-            ok = sum(1 for h in hits[first:first + n] if h is None or h == tid)
-            need = 1 / SAMPLES if tid in agents else self.params.min_visible_fraction  # a visible head is enough
-            if ok / SAMPLES >= need - 1e-9:
+        # Two stages: first as many rays as a target needs; the others only when those do not decide.
+        clear = [0] * len(jobs)
+        for stage in (0, 1):
+            starts, ends, owners = [], [], []
+            for j, (aid, tid, st, en, need) in enumerate(jobs):
+                lo, hi = (0, min(need, len(st))) if stage == 0 else (min(need, len(st)), len(st))
+                if stage == 1 and (clear[j] >= need or clear[j] + hi - lo < need):
+                    continue
+                starts += st[lo:hi]
+                ends += en[lo:hi]
+                owners += [j] * (hi - lo)
+            for j, hit in zip(owners, self.scene.cast(starts, ends)):
+                tid = jobs[j][1]
+                if hit is None or (hit == tid and tid not in self.locations):
+                    clear[j] += 1
+        for j, (aid, tid, _, _, need) in enumerate(jobs):
+            if clear[j] >= need:
                 seen[aid].add(tid)
         for aid in seen:
             for lid, loc in self.locations.items():
@@ -704,7 +711,9 @@ class SituationAssessment:
                     a.hand is not None and b is not None and _dist(b.closest_point(a.hand), a.hand) <= self.params.touch_distance)
                 out = []
                 for pred in sorted(preds):
-                    attr = attribute(self.domain, pred)
+                    attr = self._attr_cache.get(pred)
+                    if attr is None:
+                        attr = self._attr_cache[pred] = attribute(self.domain, pred)
                     is_cont = b is not None and b.container and pred in CONTAINER_ATTRS
                     see_through = eid in inside if is_cont else (cbody is not None and cbody.id in inside)
                     if perceivable(attr, entity_visible=True, container=None if is_cont else (cbody.id if cbody else None),
