@@ -250,7 +250,11 @@
         s("text", { x: W, y: H + 12, class: "tick end" }, `${t1.toFixed(1)} s`),
         s("text", { x: 2, y: 9, class: "tick" }, "p = 1"),
         names.map((n, i) => s("polyline", { class: "series", stroke: COLORS[i % COLORS.length], "data-intention": n,
-          points: hist.map((p) => `${X(p.t).toFixed(1)},${Y(p.p[n] || 0).toFixed(1)}`).join(" ") })));
+          points: hist.map((p) => `${X(p.t).toFixed(1)},${Y(p.p[n] || 0).toFixed(1)}`).join(" ") })),
+        names.map((n, i) => {
+          const last = hist[hist.length - 1];
+          return s("circle", { cx: X(last.t).toFixed(1), cy: Y(last.p[n] || 0).toFixed(1), r: 2.5, fill: COLORS[i % COLORS.length] });
+        }));
       const cur = state.intentions[h] || {};
       const legend = el("ul", { class: "legend" }, names.map((n, i) => el("li", { class: n === cur.most_likely_intention ? "top" : "", dataset: { intention: n, p: String((cur.intentions || {})[n] || 0) } },
         el("span", { class: "swatch", style: `background:${COLORS[i % COLORS.length]}` }), ` ${n} ${fmt((cur.intentions || {})[n] || 0)}`)));
