@@ -17,6 +17,8 @@ from dataclasses import dataclass, field
 
 from hri import logic
 from schemas.actions import DetectedAction, Triple
+from schemas.base import Pose, Quat
+from schemas.base import Vec3 as V3
 from schemas.enums import EntityKind, EventKind
 from schemas.facts import Value
 from schemas.perception import EntityFrame, EntityState, PerceptionEvent
@@ -271,13 +273,19 @@ class Simulator:
         return (p[0] + g(0, self.noise), p[1] + g(0, self.noise), p[2] + g(0, self.noise))
 
     def _entry(self, eid: str, kind: EntityKind, p, yaw: float = 0.0, quat=None, **extra) -> EntityState:
+        """One entry of the frame. Built with ``model_construct``: every field is produced here."""
         prev = self._prev.get(eid)
+        p = (float(p[0]), float(p[1]), float(p[2]))
         vel = (0.0, 0.0, 0.0) if prev is None or self.tick == 0 else tuple((a - b) / self.dt for a, b in zip(p, prev))
-        self._prev[eid] = tuple(p)  # type: ignore[assignment]
-        from schemas.base import Vec3 as V
-
-        return EntityState(id=eid, kind=kind, pose=pose(self._noisy(p), yaw, quat),
-                           velocity=V(x=vel[0], y=vel[1], z=vel[2]), **extra)
+        self._prev[eid] = p
+        x, y, z = self._noisy(p)
+        q = quat or quat_from_euler(0.0, 0.0, yaw)
+        pose_ = Pose.model_construct(position=V3.model_construct(x=x, y=y, z=z),
+                                     orientation=Quat.model_construct(x=q[0], y=q[1], z=q[2], w=q[3]))
+        fields = {"header": None, "id": eid, "kind": kind, "pose": pose_, "parent": extra.get("parent"),
+                  "part": extra.get("part"), "velocity": V3.model_construct(x=vel[0], y=vel[1], z=vel[2]),
+                  "attributes": extra.get("attributes", {}), "held_by": extra.get("held_by")}
+        return EntityState.model_construct(**fields)
 
     def _frame(self, k: int) -> EntityFrame:
         ents: list[EntityState] = []
@@ -305,7 +313,7 @@ class Simulator:
                 attrs["isOpen"] = st.open[o.id]
             held = s.parent if s.relation == "held" else None
             ents.append(self._entry(o.id, EntityKind.OBJECT, s.position, s.yaw, attributes=attrs, held_by=held))
-        return EntityFrame(tick=k, entities=ents)
+        return EntityFrame.model_construct(header=None, tick=k, entities=ents)
 
     def run(self) -> list[TickOutput]:
         """Every tick of the scenario (no robot commands): for tests and benchmarks."""

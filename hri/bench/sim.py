@@ -54,23 +54,31 @@ def bench_scenario(world: str, duration: float) -> str:
 
 
 def _core_rtf(path: str, perception: bool) -> tuple[float, list[float]]:
+    """Real-time factor of the core; with perception, every frame is built and JSON-encoded.
+
+    Also returns, with perception, the build + encode time (ms) of one frame, measured on 200
+    frames of the final scene after the run.
+    """
     from sim.core import Simulator
     from sim.loader import load_scenario
 
     sim = Simulator(load_scenario(path))
     frame_ms: list[float] = []
+    build = sim._frame
     if not perception:
         sim._frame = lambda k: None  # type: ignore[assignment,method-assign]
     t0 = time.perf_counter()
     while not sim.finished:
         out = sim.step()
         if perception:
-            t1 = time.perf_counter()
-            frame = sim._frame(out.tick)
-            frame.to_json()
-            frame_ms.append((time.perf_counter() - t1) * 1000)
+            out.frame.to_json()
     wall = time.perf_counter() - t0
     simulated = (sim.n_ticks - 1) * sim.dt
+    if perception:
+        for _ in range(200):
+            t1 = time.perf_counter()
+            build(sim.tick).to_json()
+            frame_ms.append((time.perf_counter() - t1) * 1000)
     sim.close()
     return simulated / wall, frame_ms
 
