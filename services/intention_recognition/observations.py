@@ -115,6 +115,19 @@ class PoseTracker:
             return None if hand is None else self.tops[target].distance(hand)
         return self.raw_distance(human, observation, target)
 
+    def receding(self, human: str, observation: str, target: str | None) -> bool:
+        """Whether the contact distance grew by more than ``toward_epsilon`` over the window."""
+        d = self.contact_distance(human, observation, target)
+        if d is None or target is None:
+            return False
+        key = (f"contact:{human}.{PART[observation]}", target)
+        h = self.history.setdefault(key, deque())
+        if not h or h[-1][0] < self.time:
+            h.append((self.time, d))
+        while len(h) > 1 and h[1][0] <= self.time - self.window:
+            h.popleft()
+        return d - min(x for _, x in h) > self.eps
+
 
 class Top:
     """The top face of a piece of furniture: a rectangle at height ``z`` (yaw around z)."""

@@ -26,6 +26,7 @@ first seen; facts belief management does provide always win.
 from __future__ import annotations
 
 import logging
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -40,12 +41,21 @@ from .divergence import FoundBy, facts_signature, search, warning_text
 from .entities import GroundedAction, applicable
 from .graph import ActionNode, GraphError, IntentionGraph, contexts_of, intention_nodes
 from .mdp import MDPCache
-from .observations import PoseTracker, observation_kinds
+from .observations import PART, PoseTracker, observation_kinds
 
 log = logging.getLogger("intention_recognition")
 
 PENDING_SECONDS = 3.0
 """How long a detected action's postconditions are re-applied over incoming belief models."""
+
+ARM_SECONDS = 10.0
+"""Approach-and-leave: how long the hand may stay at the target, the action kept even if the
+belief model briefly stops allowing it (a hand occluding the glass it fills)."""
+
+SELECTION_MEMORY = 1.0
+"""Seconds the most likely action stays a candidate for detection after the IG last selected it:
+the hand slows down at the target, which weakens the 'toward' evidence just when the geometry
+agrees."""
 
 
 def select(probs: Mapping[str, float], delta1: float, delta2: float) -> tuple[str | None, bool]:
@@ -106,8 +116,9 @@ class HumanRecognizer:
         self.graph: IntentionGraph | None = None
         self.graph_key: tuple | None = None
         self.graph_builds = 0
-        self.armed: dict[str, float] = {}
-        self.blocked: set[str] = set()
+        self.armed: dict[str, tuple[GroundedAction, float]] = {}
+        self.blocked: dict[str, tuple[float, float, float]] = {}
+        self.selected_at: dict[str, float] = {}
         self.last_detected: tuple[str, float] | None = None
         self.warned: set[tuple] = set()
         self.counter = 0
@@ -162,12 +173,15 @@ class HumanRecognizer:
                                         distance_table=self.settings.distance_table)
             self.graph_key = key
             self.graph_builds += 1
-            self.blocked = {a.id for a in acts if self._within(a)}
+            self.blocked = {a.id: self._part(a) for a in acts if self._within(a) and self._part(a) is not None}
         assert self.graph is not None
         obs: dict[tuple[str, str], object] = {}
         for a in acts:
-            for kind, value in self.tracker.observe(self.human, self.domain.actions[a.name].observation, a.target).items():
+            kind_of = self.domain.actions[a.name].observation
+            for kind, value in self.tracker.observe(self.human, kind_of, a.target).items():
                 obs[(a.id, kind)] = value
+            if kind_of != "body":
+                self.tracker.receding(self.human, kind_of, a.target)  # keeps the contact history
         try:
             post = self.graph.query(ctx, obs)
         except (GraphError, ValueError) as exc:
@@ -190,6 +204,11 @@ class HumanRecognizer:
         return result
 
     # -- detection (4.2.4) --------------------------------------------------------------------
+    def _part(self, g: GroundedAction):
+        """Position of the body part the action's observations are about."""
+        obs = self.domain.actions[g.name].observation
+        return self.tracker.position(f"{self.human}.{PART[obs]}")
+
     def _within(self, g: GroundedAction) -> bool:
         """The human's body or hand is already at the action's target (see :meth:`_detect`)."""
         action = self.domain.actions[g.name]
@@ -204,39 +223,45 @@ class HumanRecognizer:
                 probs: Mapping[str, float], now: float) -> DetectedAction | None:
         """An action is performed when it is selected and its geometry agrees (4.2.4).
 
-        An action that became possible while the hand (or body) was already at its target, like
-        taking back the bottle one has just put down, needs a new approach: the hand must leave
-        the target first.
+        The candidate is the most likely action, if the rules of 4.2.4 selected it during the
+        last ``SELECTION_MEMORY`` seconds; a hand moving away from the target (retracting after a
+        take, still over the table) does not perform it. An action that became possible while the
+        hand (or body) was already at its target, like
+        taking back the bottle one has just put down, needs a new approach: the hand must first
+        get farther than ``sigma + leave_margin`` from the target.
         """
         s = self.settings
-        self.blocked = {aid for aid in self.blocked if aid in by_id and self._within(by_id[aid])}
-        for aid in list(self.armed):
-            g = by_id.get(aid)
-            if g is None:
+        self.blocked = {aid: p0 for aid, p0 in self.blocked.items() if aid in by_id and self._within(by_id[aid])}
+        for aid, (g, started) in list(self.armed.items()):
+            if now - started > ARM_SECONDS:
                 del self.armed[aid]
                 continue
             d = self.tracker.contact_distance(self.human, "approach_leave", g.target)
             if d is not None and d > s.sigma + s.leave_margin:
-                started = self.armed.pop(aid)
+                del self.armed[aid]
                 return self._performed(g, started, now, probs.get(aid, 0.0))
-        if best is None or not selected or best in self.blocked:
-            return None
-        g = by_id[best]
-        action = self.domain.actions[g.name]
-        if self.last_detected and self.last_detected[0] == g.id and now - self.last_detected[1] < PENDING_SECONDS:
-            return None
-        d = self.tracker.contact_distance(self.human, action.observation, g.target)
-        if d is None:
-            return None
-        if action.observation == "body":
-            radius = max(s.sigma_body, self._radius(g.target))
-            return self._performed(g, now, now, probs[best]) if d <= radius else None
-        if d > s.sigma:
-            return None
-        if action.observation == "approach_leave":
-            self.armed.setdefault(g.id, now)
-            return None
-        return self._performed(g, now, now, probs[best])
+        if best is not None and selected:
+            self.selected_at[best] = now
+        recent = [best] if best is not None and best not in self.blocked and \
+            now - self.selected_at.get(best, -math.inf) <= SELECTION_MEMORY else []
+        for aid in recent:
+            g = by_id[aid]
+            action = self.domain.actions[g.name]
+            if self.last_detected and self.last_detected[0] == g.id and now - self.last_detected[1] < PENDING_SECONDS:
+                continue
+            d = self.tracker.contact_distance(self.human, action.observation, g.target)
+            if d is None:
+                continue
+            receding = self.tracker.receding(self.human, action.observation, g.target)
+            if action.observation == "body":
+                if d <= max(s.sigma_body, self._radius(g.target)):
+                    return self._performed(g, now, now, probs[aid])
+            elif d <= s.sigma and not receding:
+                if action.observation == "approach_leave":
+                    self.armed.setdefault(g.id, (g, now))
+                else:
+                    return self._performed(g, now, now, probs[aid])
+        return None
 
     def _radius(self, target: str | None) -> float:
         return self.location_radius.get(target or "", 0.0)
@@ -247,6 +272,7 @@ class HumanRecognizer:
         self.pending.append(Pending([tuple(x) for x in posts], now + PENDING_SECONDS))
         self.last_detected = (g.id, now)
         self.armed.clear()
+        self.selected_at.clear()
         self.counter += 1
         return DetectedAction(
             action_id=f"{self.human}-{self.counter}-{g.name}", agent=self.human, action=g.name, target=g.target,

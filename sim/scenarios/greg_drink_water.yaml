@@ -5,7 +5,8 @@
 # opaque, so Greg, back, still believes it full. The run of 4.4.4 follows:
 # Greg comes back to the shelf, approaches the table (the two intentions are tied), takes the
 # bottle and brings it to the glass (DrinkWater >= 0.9 and the robot warns that the bottle is empty).
-# Actions are inferred (ground_truth_actions: false): belief management applies actions/detected.
+# Actions are inferred (ground_truth_actions: false): belief management applies actions/detected;
+# the ``action:`` of Anne's steps only tells the simulator how the world changes (the water).
 name: greg_drink_water
 description: Greg wants to drink water from an empty bottle he believes full (4.4, test 1, human belief, no context).
 domain: household
@@ -28,10 +29,10 @@ agents:
 timeline:
   - {agent: greg, do: leave}
   - {agent: anne, do: take, object: bottle, at: 4.0}
-  - {agent: anne, do: reach, target: glass}
+  - {agent: anne, do: reach, target: glass, action: fill, parameters: {container: glass, source: bottle, location: table}}
   - {agent: anne, do: retract}
   - {agent: anne, do: place, object: bottle, target: table}
-  - {agent: anne, do: reach, target: glass}
+  - {agent: anne, do: reach, target: glass, action: drink, parameters: {container: glass, location: table}}
   - {agent: anne, do: retract}
   - {agent: anne, do: leave}
   - {do: label, label: bottle_emptied}
