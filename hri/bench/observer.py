@@ -2,8 +2,8 @@
 
 Metrics (thesis 3.4, 3.5): ``sa_tick_ms`` (one EntityFrame -> FactFrame, pybullet ray casting
 included) and ``belief_update_ms`` (one FactFrame applied to every agent's model by the rules of
-3.5, divergences included), median over the timed ticks, for 10, 50 and 200 entities with 1 and 5
-humans walking through a synthetic household. The baseline is the 10-entity, 1-human case run in
+3.5, divergences included): the median over the timed ticks of the thread's CPU time, for 10, 50
+and 200 entities with 1 and 5 humans walking through a synthetic household. The baseline is the 10-entity, 1-human case run in
 the same process, so ``ratio`` shows how the cost grows. The target is 50 entities with 5 humans
 at 30 Hz on one core: ``sa_tick_ms + belief_update_ms`` below 33 ms (``observer_30hz_budget_ratio``
 is that sum over 33.3 ms; below 1 meets it).
@@ -24,6 +24,9 @@ from schemas.world import World
 from ._common import Result, median
 
 SIZES = (10, 50, 200)
+CLOCK = time.thread_time
+"""CPU time of the measuring thread: the cost on one core, not disturbed by other processes on a
+loaded machine (wall-clock time on a busy 2-core machine varies several-fold)."""
 HUMANS = (1, 5)
 
 
@@ -107,14 +110,14 @@ def measure(n_entities: int, humans: int, ticks: int, domain: Domain | None = No
     try:
         for k, fr in enumerate(frames(world, humans, ticks + warm)):
             t = k / 30
-            t0 = time.perf_counter()
+            t0 = CLOCK()
             ff = sa.assess(fr, t)
-            t1 = time.perf_counter()
+            t1 = CLOCK()
             bm.observe(ff, t, [a.id for a in agents[1:]])
             for a in agents[1:]:
                 bm.divergences(a.id)
             bm.take_changes()
-            t2 = time.perf_counter()
+            t2 = CLOCK()
             if k >= warm:
                 sa_ms.append((t1 - t0) * 1000)
                 bm_ms.append((t2 - t1) * 1000)
@@ -142,7 +145,7 @@ def run(args) -> list[Result]:
     for n in SIZES:
         for h in HUMANS:
             sa_ms, bm_ms = (base_sa, base_bm) if (n, h) == (SIZES[0], HUMANS[0]) else measure(n, h, ticks, domain)
-            params = {"entities": n, "humans": h, "ticks": ticks}
+            params = {"entities": n, "humans": h, "ticks": ticks, "clock": "thread_cpu"}
             results.append(Result("sa_tick_ms", sa_ms, "ms", baseline=base_sa, params=params))
             results.append(Result("belief_update_ms", bm_ms, "ms", baseline=base_bm, params=params))
             if (n, h) == (50, 5):
