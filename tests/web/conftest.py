@@ -98,7 +98,19 @@ def start_web(router, bus_of, scenario: str = "sally_anne", token: str | None = 
     wait_http(f"{url}/api/health", proc)
     bus = bus_of("webtest")
     router.wait_alive(bus, {"web"})
+    warm_up(bus, url, token)
     return Web(url=url, proc=proc, bus=bus, token=token)
+
+
+def warm_up(bus, url: str, token: str | None) -> None:
+    """Publish a clock until the web service has it: the routes from the test bus are in place."""
+    from schemas.perception import Clock
+
+    def seen() -> bool:
+        bus.publish("clock", Clock(tick=0, time=0.0, dt=0.05, mode="realtime"), stamp=0.0)
+        return http_json(f"{url}/api/state", token=token)[1]["clock"] is not None
+
+    eventually(seen, timeout=15, interval=0.1, what="the web service to receive the test bus")
 
 
 @pytest.fixture

@@ -164,9 +164,11 @@ def test_dashboard_shows_map_beliefs_divergences_intentions_and_timeline(web, de
 
 def test_token_required_beyond_loopback_and_never_logged(router, bus_of, phone):
     token = "tablet-secret-7f3a9c2e51"
-    web = start_web(router, bus_of, token=token, env={"HRI_LOG_LEVEL": "debug"})
+    web = start_web(router, bus_of, token=token,
+                    env={"HRI_LOG_LEVEL": "debug", "HRI_WEB_HOST": "0.0.0.0", "HRI_ALLOW_REMOTE": "1"})
     status, body = http_json(f"{web.url}/api/stop", method="POST", body={})
     assert status == 401
+    assert http_json(f"{web.url}/api/stop", method="POST", body={}, token="x" * len(token))[0] == 401
     robot = Collect(web.bus, "robot/commands")
     open_page(phone, web, "tablet")           # the page gets the token from #token=...
     phone.tap("#stop")
