@@ -16,7 +16,7 @@ from schemas.speech import Utterance
 from schemas.ui import UiCommand
 from web.bridge import Bridge
 from web.commands import Commander
-from web.context import GoalError, UiContext, load_context
+from web.context import GoalError, load_context
 from web.security import InsecureBinding, RedactFilter, bearer, check_binding, token_ok
 
 GUIDE = str(Path(__file__).parent / "data" / "guide_lab.yaml")
