@@ -7,9 +7,9 @@ import math
 
 import pytest
 
-from helpers import DEFAULT_OBJECTS, agent, domain, frame, on_table, world
+from helpers import agent, domain, frame, on_table, world
 from schemas.enums import EntityKind
-from services.situation_assessment.assessment import AgentModel, Params, SituationAssessment
+from services.situation_assessment.assessment import AgentModel, SituationAssessment
 from services.situation_assessment.motion import Hysteresis, MotionParams, MotionTracker
 
 ROBOT = dict(kind=EntityKind.ROBOT)
