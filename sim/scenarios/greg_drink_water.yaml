@@ -31,9 +31,9 @@ timeline:
   - {agent: anne, do: take, object: bottle, at: 4.0}
   - {agent: anne, do: reach, target: glass, action: fill, parameters: {container: glass, source: bottle, location: table}}
   - {agent: anne, do: retract}
-  - {agent: anne, do: place, object: bottle, target: table}
   - {agent: anne, do: reach, target: glass, action: drink, parameters: {container: glass, location: table}}
   - {agent: anne, do: retract}
+  - {agent: anne, do: place, object: bottle, target: table}
   - {agent: anne, do: leave}
   - {do: label, label: bottle_emptied}
   - {agent: greg, do: come_back, at: 22.0}
@@ -66,9 +66,9 @@ expect:
     within: 4.0
     after: greg_has_bottle
     intention: {human: greg, min: {drink_water: 0.9}}
-  - name: the robot warns Greg about the divergent belief (4.3.1)
-    within: 6.0
-    after: greg_has_bottle
+  - name: the robot warns Greg about the divergent belief once it matters (4.3.1)
+    within: 10.0
+    after: greg_at_table
     warning: {human: greg, intention: drink_water}
   - name: and says so
     at: end

@@ -24,11 +24,11 @@ agents:
 timeline:
   - {agent: greg, do: leave}
   - {agent: anne, do: take, object: bottle, at: 4.0}
-  - {agent: anne, do: reach, target: glass}
+  - {agent: anne, do: reach, target: glass, action: fill, parameters: {container: glass, source: bottle, location: table}}
+  - {agent: anne, do: retract}
+  - {agent: anne, do: reach, target: glass, action: drink, parameters: {container: glass, location: table}}
   - {agent: anne, do: retract}
   - {agent: anne, do: place, object: bottle, target: table}
-  - {agent: anne, do: reach, target: glass}
-  - {agent: anne, do: retract}
   - {agent: anne, do: leave}
   - {do: label, label: bottle_emptied}
   - {agent: greg, do: come_back, at: 22.0}
