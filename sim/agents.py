@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 
 from schemas.scenario import HumanSpec, RobotSpec
 
-from .geometry import HandMotion, PathFollower, Vec2, Vec3, approach_angle, dist3, quat_from_euler, wrap, yaw_to
+from .geometry import HandMotion, PathFollower, Vec2, Vec3, approach_angle, quat_from_euler, wrap, yaw_to
 
 Motion = Iterator[None]
 

@@ -27,7 +27,7 @@ from schemas.robot import RobotCommand, RobotState
 from .agents import Human, Robot
 from .geometry import quat_from_euler
 from .loader import LoadedScenario
-from .robot_control import RobotController, pose
+from .robot_control import RobotController
 from .scene import Scene
 from .state import SimError, WorldState
 from .timeline import StepRun, Timeline
@@ -332,4 +332,4 @@ class Simulator:
         self.close()
 
 
-__all__ = ["Simulator", "TickOutput", "quat_from_euler"]
+__all__ = ["Simulator", "TickOutput"]

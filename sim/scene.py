@@ -9,7 +9,7 @@ physics client per :class:`Scene`, so several simulators can live in one process
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import pybullet as pb
 
@@ -41,7 +41,8 @@ class Body:
     radius: float | None = None
     yaw: float = 0.0
     position: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    parts: list[int] = field(default_factory=list)
+    is_open: bool | None = None
+    """Containers: whether the lid is open (None until set)."""
 
 
 def shape_extents(shape: Shape) -> tuple[float, float, float]:
@@ -161,17 +162,16 @@ class Scene:
 
     def set_open(self, entity: str, is_open: bool) -> None:
         b = self.bodies[entity]
-        b_open = getattr(b, "_open", None)
-        b._open = is_open  # type: ignore[attr-defined]
-        if b.lid is not None and b_open != is_open:
+        was, b.is_open = b.is_open, is_open
+        if b.lid is not None and was != is_open:
             self._place_lid(b)
 
     def is_open(self, entity: str) -> bool:
-        return getattr(self.bodies[entity], "_open", True)
+        return self.bodies[entity].is_open is not False
 
     def _place_lid(self, b: Body) -> None:
         x, y, z = b.position
-        if getattr(b, "_open", True):
+        if b.is_open is not False:
             c, s = math.cos(b.yaw), math.sin(b.yaw)
             off = b.hy + 0.01
             pos = [x - s * off, y + c * off, z + b.half_height + b.hy]
