@@ -184,8 +184,6 @@ def run_scenario(name_or_path: str | Path, *, seed: int | None = None, report_pa
     env = {**os.environ, **settings.child_env(), "PYTHONUNBUFFERED": "1", "HRI_TIME_MODE": "lockstep",
            "HRI_PARTICIPANTS": ",".join(names), "HRI_SIM_WAIT_FOR": ",".join([RUNNER] + (["recorder"] if record else [])),
            "HRI_SEED": str(eff_seed)}
-    if seed is None:
-        env["HRI_SEED"] = "0"  # 0: the scenario's own seed
     cli = [sys.executable, "-m", "hri.cli"]
     procs: dict[str, subprocess.Popen] = {}
     files = []
