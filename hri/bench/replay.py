@@ -8,10 +8,12 @@ recorder as ``hri service recorder`` and the measuring subscriber in this proces
   once without the recorder running (alternating, median of the repetitions). 1.0 = free.
 * ``record_lost_messages`` — the publisher sends at a fixed 2 000 msg/s for a few seconds while
   the recorder runs; sent minus messages found in the closed file. Target: 0.
-* ``replay_speed_x`` — ``hri scenario run sally_anne --record F`` (when the scenario runner is
-  installed; else a lockstep run of situation assessment + belief management driven by a stand-in
-  clock source), then the determinism check of F: simulated seconds per wall second of the
-  replay loop (service start-up excluded, reported in params). Target: >= 10.
+* ``replay_speed_x`` — ``hri scenario run sally_anne --only situation_assessment,belief_management
+  --record F`` (when the scenario runner is installed; else a lockstep run of the same services
+  driven by a stand-in clock source), then the determinism check of F: simulated seconds per
+  wall second of the replay loop (service start-up excluded, reported in params). Target: >= 10.
+  The baseline is the speed of the recorded run itself: a replay cannot outrun the services it
+  checks, so the ratio shows what replaying adds (1.0 = nothing).
 """
 
 from __future__ import annotations
@@ -178,13 +180,26 @@ def _wait_alive(bus, name: str, timeout: float = 30.0) -> None:
     time.sleep(0.3)
 
 
+OBSERVERS = "situation_assessment,belief_management"
+
+
 def _scenario_recording(tmp: Path) -> tuple[Path, str]:
     out = tmp / "scenario.mcap"
-    res = subprocess.run([sys.executable, "-m", "hri.cli", "scenario", "run", "sally_anne", "--record", str(out)],
-                         capture_output=True, text=True, timeout=600)
+    res = subprocess.run([sys.executable, "-m", "hri.cli", "scenario", "run", "sally_anne", "--record", str(out),
+                          "--only", OBSERVERS], capture_output=True, text=True, timeout=600)
     if not out.exists():
         raise RuntimeError(f"hri scenario run sally_anne --record produced no file:\n{res.stdout[-2000:]}{res.stderr[-2000:]}")
-    return out, "sally_anne"
+    return out, f"hri scenario run sally_anne --only {OBSERVERS}"
+
+
+def _recorded_speed(path: Path) -> float | None:
+    """Simulated seconds per wall second of the recorded run itself (clock stamps vs receive times)."""
+    from ..recording import Recording
+
+    clocks = [m for m in Recording(path).messages() if m.key.endswith("/clock")]
+    if len(clocks) < 2 or clocks[-1].log_time <= clocks[0].log_time:
+        return None
+    return (clocks[-1].stamp - clocks[0].stamp) / ((clocks[-1].log_time - clocks[0].log_time) / 1e9)
 
 
 def _stand_in_recording(tmp: Path, ticks: int) -> tuple[Path, str]:
@@ -239,10 +254,12 @@ def _replay_speed(quick: bool, tmp: Path) -> Result:
         print(f"bench replay: {exc}; falling back to the stand-in run", file=sys.stderr)
         path, source = _stand_in_recording(tmp, 100 if quick else 300)
     lines: list[str] = []
+    recorded = _recorded_speed(path)
     result = run_check(path, say=lines.append, log_dir=tmp / "check")
     s = result.stats
-    return Result("replay_speed_x", s.speed_x, "x real time", 1.0,
-                  {"run": source, "identical": result.ok, "differences": len(result.comparison.differences),
+    return Result("replay_speed_x", s.speed_x, "x real time", recorded,
+                  {"run": source, "baseline_is": "speed of the recorded run itself (x real time)",
+                   "identical": result.ok, "differences": len(result.comparison.differences),
                    "ticks": s.ticks, "sim_seconds": round(s.sim_seconds, 3), "wall_seconds": round(s.wall_seconds, 3),
                    "startup_seconds": round(result.startup_seconds, 2), "services": result.plan.services,
                    "target": 10.0})

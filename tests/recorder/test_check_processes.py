@@ -95,11 +95,16 @@ def test_a_file_that_is_no_recording_gives_a_clear_error(tmp_path):
 
 @pytest.mark.skipif(importlib.util.find_spec("hri.cmd_scenario") is None, reason="scenario runner not landed")
 def test_recorded_sally_anne_run_replays_identically(tmp_path):
+    """The issue's end-to-end check, with the observer services (the full stack takes minutes)."""
     out = tmp_path / "sally_anne.mcap"
-    run = subprocess.run([sys.executable, "-m", "hri.cli", "scenario", "run", "sally_anne", "--record", str(out)],
-                         capture_output=True, text=True, timeout=200)
+    run = subprocess.run([sys.executable, "-m", "hri.cli", "scenario", "run", "sally_anne", "--record", str(out),
+                          "--only", ",".join(PARTS)], capture_output=True, text=True, timeout=200)
     assert out.exists(), run.stdout + run.stderr
     rec = Recording(out)
     assert rec.status == "complete", rec.problems()
+    ticks = sum(1 for m in rec.messages() if m.key.endswith("/clock"))
+    facts = sum(1 for m in rec.messages() if m.key.endswith("/world/facts"))
+    assert ticks > 100 and facts == ticks, (ticks, facts)
     res = check(out)
-    assert res.returncode == 0, res.stdout + res.stderr
+    assert res.returncode == 0, res.stdout[-6000:] + res.stderr[-3000:]
+    assert f"replayed {ticks} ticks" in res.stdout and "IDENTICAL" in res.stdout
