@@ -98,6 +98,7 @@ class Collector:
         self.finished = threading.Event()
         self.final_tick: int | None = None
         self.final_time = 0.0
+        self.final_participants: set[str] = set()
         self.acks: dict[str, int] = {}
         self._cond = threading.Condition()
         for spec in K.KEYS:
@@ -110,6 +111,7 @@ class Collector:
             self.records.append(rec)
             if where.template == "clock" and msg.finished and self.final_tick is None:
                 self.final_tick, self.final_time = msg.tick, msg.time
+                self.final_participants = set(msg.participants)
                 self.finished.set()
             if where.template == "sync/ack/{service}":
                 self.acks[msg.service] = max(msg.tick, self.acks.get(msg.service, -1))
@@ -124,6 +126,19 @@ class Collector:
                 if not late or left <= 0:
                     return late
                 self._cond.wait(min(left, 0.2))
+
+
+def _drain(bus, collector: Collector, quiet: float = 3.0) -> bool:
+    """After the sim exited: decode what is still queued, as long as messages keep coming."""
+    last, still = len(collector.records), time.monotonic()
+    while not collector.finished.is_set():
+        bus.wait_idle(0.5)
+        n = len(collector.records)
+        if n != last:
+            last, still = n, time.monotonic()
+        elif time.monotonic() - still > quiet:
+            return False
+    return True
 
 
 def barrier_services() -> list[str]:
@@ -159,11 +174,12 @@ def _tail(path: Path, n: int = 12) -> str:
 def run_scenario(name_or_path: str | Path, *, seed: int | None = None, report_path: str | Path | None = None,
                  record: str | Path | None = None, router: str | None = None, services: list[str] | None = None,
                  timeout: float | None = None, log_dir: str | Path | None = None,
-                 out=None) -> Report:
+                 ack_timeout: float = 60.0, out=None) -> Report:
     """Run one scenario end to end (see module docstring) and return its :class:`Report`.
 
     ``router``: endpoint of a running router to reuse (else one is started and stopped).
     ``services``: barrier services to start (default: all of :mod:`hri.dataflow`).
+    ``ack_timeout``: wall seconds the sim waits for a participant's ack before dropping it.
     ``out``: a text stream for progress lines (default: nothing is printed).
     """
     from .bus import ZenohBus
@@ -179,7 +195,7 @@ def run_scenario(name_or_path: str | Path, *, seed: int | None = None, report_pa
     endpoint = router or f"tcp/127.0.0.1:{free_port()}"
     namespace = f"run{os.getpid()}x{next(_counter)}"
     settings = load(connect=[endpoint], listen=[endpoint], namespace=namespace, scenario=str(loaded.path),
-                    time_mode="lockstep", seed=eff_seed, data_dir=logs / "var")
+                    time_mode="lockstep", seed=eff_seed, data_dir=logs / "var", ack_timeout=ack_timeout)
     names = list(services) if services is not None else barrier_services()
     env = {**os.environ, **settings.child_env(), "PYTHONUNBUFFERED": "1", "HRI_TIME_MODE": "lockstep",
            "HRI_PARTICIPANTS": ",".join(names), "HRI_SIM_WAIT_FOR": ",".join([RUNNER] + (["recorder"] if record else [])),
@@ -221,17 +237,16 @@ def run_scenario(name_or_path: str | Path, *, seed: int | None = None, report_pa
         deadline = time.monotonic() + limit
         while not collector.finished.wait(0.25):
             dead = {n: p.returncode for n, p in procs.items() if p.poll() is not None}
-            if "sim" in dead:
-                bus.wait_idle(15.0)  # the sim may finish before this process has decoded its last ticks
-                if collector.finished.is_set():
-                    break
+            if "sim" in dead and _drain(bus, collector):
+                break
             if "sim" in dead or time.monotonic() > deadline:
                 why = (f"sim exited with code {dead['sim']}" if "sim" in dead else f"no finished clock after {limit:.0f}s")
                 report.error = f"scenario did not finish: {why}"
                 break
         if collector.finished.is_set():
             report.finished = True
-            late = collector.wait_acks(set(names), collector.final_tick or 0, timeout=settings.ack_timeout)
+            late = collector.wait_acks(collector.final_participants, collector.final_tick or 0,
+                                       timeout=settings.ack_timeout)
             if late:
                 report.problems.append(f"no final ack from {', '.join(sorted(late))}")
             try:
