@@ -49,10 +49,10 @@ expect:
   - name: DrinkWater is the most likely intention at the table
     at: greg_at_table
     intention: {human: greg, most_likely: drink_water}
-  - name: the robot warns before Greg takes the bottle
-    within: 12.0
-    after: greg_at_shelf
-    warning: {human: greg, intention: drink_water}
+  - name: the robot warns Greg as soon as he is back, well before he takes the bottle
+    within: 14.0
+    after: bottle_emptied
+    warning: {human: greg, intention: drink_water, found_by: horizon}
   - name: carrying the bottle to the glass, DrinkWater >= 0.93 (test 2, step 3)
     within: 4.0
     after: greg_has_bottle
