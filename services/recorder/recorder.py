@@ -89,7 +89,7 @@ class Recorder:
                 self.failed += 1
                 log.exception("could not record a message on %s", key)
 
-    def close(self, quiet: float = 0.3, max_wait: float = 2.0) -> dict:
+    def close(self, quiet: float = 0.5, max_wait: float = 3.0) -> dict:
         """Wait for in-flight samples (``quiet`` s without any, at most ``max_wait``), drain, finish the file."""
         deadline = time.monotonic() + max_wait
         while time.monotonic() - self.last_rx < quiet and time.monotonic() < deadline:
