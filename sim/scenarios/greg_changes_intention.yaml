@@ -48,8 +48,12 @@ expect:
     within: 4.0
     after: greg_has_bottle
     intention: {human: greg, min: {reorder_table: 0.7}}
-  - name: back at the table, DrinkWater has overtaken (figure 4.8)
+  - name: back at the table, ReorderTable has dropped below the 0.7 it had (figure 4.8)
     at: back_at_table
+    intention: {human: greg, max: {reorder_table: 0.7}}
+  - name: reaching for the glass, DrinkWater overtakes
+    within: 3.0
+    after: back_at_table
     intention: {human: greg, most_likely: drink_water}
   - name: his hand goes to the glass, DrinkWater peaks (figure 4.9)
     within: 3.0
