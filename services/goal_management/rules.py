@@ -16,16 +16,17 @@ from dataclasses import dataclass, field
 
 from schemas.base import Message
 from schemas.domain import Domain
-from schemas.enums import GoalState
+from schemas.enums import GoalState, UiCommandKind
 from schemas.goals import GoalRequest, GoalStatus
 from schemas.intentions import DivergentBeliefWarning, IntentionEstimate
 from schemas.speech import Utterance
 from schemas.ui import UiCommand
-from schemas.enums import UiCommandKind
 
 
 @dataclass
 class HelpState:
+    """What goal management knows of one human: the selected intention and its help goal."""
+
     intention: str | None = None
     streak: int = 0
     goal_id: str | None = None
@@ -34,6 +35,8 @@ class HelpState:
 
 @dataclass
 class GoalManager:
+    """The goal rules; each ``on_*`` returns the messages to publish."""
+
     domain: Domain
     said: set[tuple[str, str]] = field(default_factory=set)
     humans: dict[str, HelpState] = field(default_factory=dict)
@@ -46,8 +49,7 @@ class GoalManager:
         if key in self.said:
             return []
         self.said.add(key)
-        return [Utterance(text=f"{w.human.capitalize()}, {text}" if not text.lower().startswith(w.human) else text,
-                          addressee=w.human, kind="warning")]
+        return [Utterance(text=f"{w.human.capitalize()}, {text}", addressee=w.human, kind="warning")]
 
     def on_estimate(self, e: IntentionEstimate) -> list[Message]:
         st = self.humans.setdefault(e.human, HelpState())

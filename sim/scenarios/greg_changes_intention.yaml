@@ -10,7 +10,7 @@ domain: household
 world: greg
 seed: 5
 rate_hz: 20
-duration: 40
+duration: 20
 ground_truth_actions: false
 belief_source: human
 intentions: [drink_water, reorder_table]

@@ -7,7 +7,7 @@ domain: household
 world: greg
 seed: 4
 rate_hz: 20
-duration: 60
+duration: 46
 ground_truth_actions: false
 belief_source: robot
 intentions: [drink_water, reorder_table]
