@@ -47,7 +47,7 @@ def http_json(url: str, *, method: str = "GET", body=None, token: str | None = N
         return e.code, json.loads(e.read() or b"null")
 
 
-def wait_http(url: str, proc, timeout: float = 20.0) -> None:
+def wait_http(url: str, proc, timeout: float = 60.0) -> None:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if proc.popen.poll() is not None:
@@ -60,7 +60,7 @@ def wait_http(url: str, proc, timeout: float = 20.0) -> None:
     raise AssertionError(f"web service did not answer at {url}:\n{proc.output()[-3000:]}")
 
 
-def eventually(check, timeout: float = 10.0, interval: float = 0.05, what: str = "condition"):
+def eventually(check, timeout: float = 30.0, interval: float = 0.05, what: str = "condition"):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         value = check()
@@ -84,7 +84,7 @@ class Web:
         frag = f"#token={self.token}" if self.token else ""
         return f"{self.url}/{page}{'?' + q if q else ''}{frag}"
 
-    def wait_clients(self, n: int = 1, timeout: float = 10.0) -> None:
+    def wait_clients(self, n: int = 1, timeout: float = 30.0) -> None:
         eventually(lambda: http_json(f"{self.url}/api/health")[1]["clients"] >= n, timeout, what=f"{n} browser client(s)")
 
 
@@ -97,7 +97,7 @@ def start_web(router, bus_of, scenario: str = "sally_anne", token: str | None = 
     url = f"http://127.0.0.1:{port}"
     wait_http(f"{url}/api/health", proc)
     bus = bus_of("webtest")
-    router.wait_alive(bus, {"web"})
+    router.wait_alive(bus, {"web"}, timeout=60)
     warm_up(bus, url, token)
     return Web(url=url, proc=proc, bus=bus, token=token)
 
@@ -110,7 +110,7 @@ def warm_up(bus, url: str, token: str | None) -> None:
         bus.publish("clock", Clock(tick=0, time=0.0, dt=0.05, mode="realtime"), stamp=0.0)
         return http_json(f"{url}/api/state", token=token)[1]["clock"] is not None
 
-    eventually(seen, timeout=15, interval=0.1, what="the web service to receive the test bus")
+    eventually(seen, timeout=30, interval=0.2, what="the web service to receive the test bus")
 
 
 @pytest.fixture

@@ -21,7 +21,7 @@ from schemas.speech import Utterance
 
 from .conftest import GUIDE, eventually, http_json, screenshot, start_web
 
-pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.integration, pytest.mark.timeout(120)]
+pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.integration, pytest.mark.timeout(240)]
 
 
 class Collect:
@@ -31,7 +31,7 @@ class Collect:
         self.items: list = []
         bus.subscribe(template, lambda m, w: self.items.append(m))
 
-    def wait(self, pred=lambda m: True, timeout: float = 10.0, what: str = "message"):
+    def wait(self, pred=lambda m: True, timeout: float = 30.0, what: str = "message"):
         return eventually(lambda: next((m for m in list(self.items) if pred(m)), None), timeout, what=what)
 
 

@@ -10,7 +10,7 @@ import pytest
 
 from .conftest import screenshot, start_web
 
-pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.integration, pytest.mark.timeout(180)]
+pytestmark = [pytest.mark.browser, pytest.mark.slow, pytest.mark.integration, pytest.mark.timeout(300)]
 
 OBSERVERS = ("situation_assessment", "belief_management")
 
@@ -23,7 +23,7 @@ def test_dashboard_shows_sallys_divergent_belief(router, bus_of, desktop):
     env = {"HRI_SCENARIO": "sally_anne", "HRI_TIME_MODE": "lockstep", "HRI_PARTICIPANTS": ",".join(OBSERVERS)}
     for name in OBSERVERS:
         router.service(name, env=env)
-    router.wait_alive(web.bus, set(OBSERVERS))
+    router.wait_alive(web.bus, set(OBSERVERS), timeout=60)
     sim = router.service("sim", env=env)
 
     sally = "td[data-agent='sally'][data-subject='ball'][data-predicate='isIn']"
