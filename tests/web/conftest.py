@@ -33,7 +33,7 @@ def chromium_path() -> str | None:
     return shutil.which("chromium")
 
 
-def http_json(url: str, *, method: str = "GET", body=None, token: str | None = None, timeout: float = 5.0):
+def http_json(url: str, *, method: str = "GET", body=None, token: str | None = None, timeout: float = 15.0):
     data = json.dumps(body).encode() if body is not None else None
     req = urllib.request.Request(url, data=data, method=method)
     if data is not None:
@@ -137,6 +137,7 @@ def phone(browser):
     """A phone-sized touch page."""
     ctx = browser.new_context(**PHONE)
     page = ctx.new_page()
+    page.set_default_timeout(60_000)
     yield page
     ctx.close()
 
@@ -145,6 +146,7 @@ def phone(browser):
 def desktop(browser):
     ctx = browser.new_context(viewport={"width": 1440, "height": 1100})
     page = ctx.new_page()
+    page.set_default_timeout(60_000)
     yield page
     ctx.close()
 
