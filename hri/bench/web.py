@@ -81,7 +81,7 @@ def _wait_http(url: str, proc: subprocess.Popen, timeout: float = 30.0) -> None:
 
 
 def _clients(url: str) -> int:
-    with urllib.request.urlopen(f"{url}/api/health", timeout=2) as r:
+    with urllib.request.urlopen(f"{url}/api/health", timeout=10) as r:
         return json.loads(r.read())["clients"]
 
 
@@ -152,7 +152,7 @@ def run(args) -> list[Result]:
                 page = browser.new_page(viewport={"width": 1280, "height": 900})
                 page.goto(f"{url}/dashboard?trace=1")
                 page.wait_for_selector("body[data-ready='1']")
-                _wait(lambda: _clients(url) >= 1, 10, "the dashboard to connect")
+                _wait(lambda: _clients(url) >= 1, 30, "the dashboard to connect")
                 warm = 0
                 while not page.evaluate("HRI.trace.filter(x => x.source === 'bench').length"):
                     bus.publish("speech", Utterance(text="warm-up"), stamp=0.0)  # routes in place
@@ -180,15 +180,15 @@ def run(args) -> list[Result]:
                 tab = ctx.new_page()
                 tab.goto(f"{url}/tablet?trace=1")
                 tab.wait_for_selector("body[data-ready='1']")
-                _wait(lambda: _clients(url) >= 1, 10, "the tablet to connect")
+                _wait(lambda: _clients(url) >= 1, 30, "the tablet to connect")
                 toffset, terr = clock_offset(tab)
                 tab.tap("#pause")
-                _wait(lambda: len(ui_rx) >= 1, 10, "the first pause on the bus")
+                _wait(lambda: len(ui_rx) >= 1, 30, "the first pause on the bus")
                 taps = []
                 for i in range(n):
                     before = len(ui_rx)
                     tab.tap("#pause")
-                    _wait(lambda: len(ui_rx) > before, 10, "a pause on the bus")
+                    _wait(lambda: len(ui_rx) > before, 30, "a pause on the bus")
                     taps.append(ui_rx[before])
                     time.sleep(0.01)
                 tap_times = tab.evaluate("HRI.taps.map(x => x.t)")[1:]
@@ -205,7 +205,7 @@ def run(args) -> list[Result]:
                         before = len(ui_rx)
                         t0 = time.time() * 1000
                         client.post("/api/pause", json={})
-                        _wait(lambda: len(ui_rx) > before, 10, "an HTTP pause on the bus")
+                        _wait(lambda: len(ui_rx) > before, 30, "an HTTP pause on the bus")
                         http_base.append(ui_rx[before] - t0)
             finally:
                 browser.close()
