@@ -83,9 +83,11 @@ def test_recording_stays_complete_for_the_others_while_a_service_restarts(router
     rec_proc = router.service("recorder", "--output", str(out))
     probe = bus_of("probe")
     router.wait_alive(probe, {"recorder"})
+    heard = []
+    probe.subscribe("speech", lambda m, w: heard.append(m.text))
     steady = publisher(router, "steady", 400, 100)
     flaky = publisher(router, "flaky", 1000, 100, "speech")
-    time.sleep(1.5)
+    assert wait_until(lambda: len(heard) >= 20, timeout=60)
     flaky.kill()
     flaky.wait()
     time.sleep(0.5)
@@ -122,10 +124,16 @@ def test_hri_up_record_starts_the_recorder(router, tmp_path):
     out = tmp_path / "up.mcap"
     up = router.spawn("up", "--only", "situation_assessment", "--record", str(out),
                       "--connect", f"tcp/127.0.0.1:{port}", name="up")
-    assert wait_until(lambda: out.exists() and "situation_assessment" in up.output()
-                      and out.stat().st_size > 0, timeout=60), up.output()
-    time.sleep(3.0)
-    up.stop(signal.SIGINT, timeout=20)
+    from hri.bus import ZenohBus
+    from hri.settings import load
+
+    s = load(connect=[f"tcp/127.0.0.1:{port}"], listen=[f"tcp/127.0.0.1:{port}"])
+    assert wait_until(lambda: out.exists(), timeout=60), up.output()
+    with ZenohBus("probe", s) as probe:
+        assert wait_until(lambda: {"recorder", "situation_assessment"} <= probe.alive_services(timeout=0.5),
+                          timeout=90), up.output()
+    time.sleep(1.5)
+    up.stop(signal.SIGINT, timeout=30)
     rec = Recording(out)
     assert rec.status == "complete", (rec.problems(), up.output())
     assert alive_events(rec, "situation_assessment")[:1] == [True]
