@@ -90,32 +90,46 @@ class Report:
 
 
 class Collector:
-    """Subscribes to every key of the key space and keeps every valid message in arrival order."""
+    """Keeps every sample of the run's namespace, raw, in arrival order; decodes them afterwards.
+
+    The Zenoh callback only appends bytes (and reads the few bytes of clocks and acks), so this
+    process never holds the GIL long enough to stall its link while the services run: a slow
+    subscriber would block the router and, past Zenoh's blocking limit, lose its connection.
+    """
 
     def __init__(self, bus) -> None:
         self.bus = bus
-        self.records: list[Record] = []
+        self.raw: list[tuple[str, bytes]] = []
         self.finished = threading.Event()
         self.final_tick: int | None = None
         self.final_time = 0.0
         self.final_participants: set[str] = set()
         self.acks: dict[str, int] = {}
+        self.ticks = 0
         self._cond = threading.Condition()
-        for spec in K.KEYS:
-            bus.subscribe(spec.template, self._on)
+        ns = bus.ns
+        self._clock_key = f"{ns}/clock"
+        self._ack_prefix = f"{ns}/sync/ack/"
+        bus.subscribe_raw(f"{ns}/**", self._on)
 
-    def _on(self, msg, where) -> None:
-        rec = Record(where.template, where.params, msg.header.stamp if msg.header else 0.0, msg,
-                     msg.header.seq if msg.header else 0)
-        with self._cond:
-            self.records.append(rec)
-            if where.template == "clock" and msg.finished and self.final_tick is None:
-                self.final_tick, self.final_time = msg.tick, msg.time
-                self.final_participants = set(msg.participants)
-                self.finished.set()
-            if where.template == "sync/ack/{service}":
-                self.acks[msg.service] = max(msg.tick, self.acks.get(msg.service, -1))
-            self._cond.notify_all()
+    def _on(self, key: str, payload: bytes, _t: float) -> None:
+        self.raw.append((key, payload))
+        if key == self._clock_key or key.startswith(self._ack_prefix):
+            try:
+                data = json.loads(payload)
+            except ValueError:
+                return
+            with self._cond:
+                if key == self._clock_key:
+                    self.ticks += 1
+                    if data.get("finished") and self.final_tick is None:
+                        self.final_tick, self.final_time = data.get("tick", 0), data.get("time", 0.0)
+                        self.final_participants = set(data.get("participants") or [])
+                        self.finished.set()
+                else:
+                    svc = str(data.get("service", ""))
+                    self.acks[svc] = max(int(data.get("tick", -1)), self.acks.get(svc, -1))
+                self._cond.notify_all()
 
     def wait_acks(self, names: set[str], tick: int, timeout: float) -> set[str]:
         deadline = time.monotonic() + timeout
@@ -127,13 +141,31 @@ class Collector:
                     return late
                 self._cond.wait(min(left, 0.2))
 
+    def records(self) -> tuple[list[Record], int]:
+        """Every valid message of the key space, decoded; and how many samples were invalid."""
+        out: list[Record] = []
+        bad = 0
+        ns = self.bus.ns
+        for key, payload in list(self.raw):
+            found = K.match(ns, key)
+            if found is None:
+                continue
+            spec, params = found
+            try:
+                msg = spec.model.model_validate_json(payload)
+            except ValueError:
+                bad += 1
+                continue
+            hdr = msg.header
+            out.append(Record(spec.template, params, hdr.stamp if hdr else 0.0, msg, hdr.seq if hdr else 0))
+        return out, bad
 
-def _drain(bus, collector: Collector, quiet: float = 3.0) -> bool:
-    """After the sim exited: decode what is still queued, as long as messages keep coming."""
-    last, still = len(collector.records), time.monotonic()
-    while not collector.finished.is_set():
-        bus.wait_idle(0.5)
-        n = len(collector.records)
+
+def _drain(collector: Collector, quiet: float = 3.0) -> bool:
+    """After the sim exited: wait for what is still in flight, as long as samples keep coming."""
+    last, still = len(collector.raw), time.monotonic()
+    while not collector.finished.wait(0.25):
+        n = len(collector.raw)
         if n != last:
             last, still = n, time.monotonic()
         elif time.monotonic() - still > quiet:
@@ -237,7 +269,7 @@ def run_scenario(name_or_path: str | Path, *, seed: int | None = None, report_pa
         deadline = time.monotonic() + limit
         while not collector.finished.wait(0.25):
             dead = {n: p.returncode for n, p in procs.items() if p.poll() is not None}
-            if "sim" in dead and _drain(bus, collector):
+            if "sim" in dead and _drain(collector):
                 break
             if "sim" in dead or time.monotonic() > deadline:
                 why = (f"sim exited with code {dead['sim']}" if "sim" in dead else f"no finished clock after {limit:.0f}s")
@@ -253,7 +285,7 @@ def run_scenario(name_or_path: str | Path, *, seed: int | None = None, report_pa
                 procs["sim"].wait(timeout=10)
             except subprocess.TimeoutExpired:
                 pass
-            bus.wait_idle(2.0)
+            time.sleep(0.3)
     finally:
         if bus is not None:
             bus.close()
@@ -264,7 +296,9 @@ def run_scenario(name_or_path: str | Path, *, seed: int | None = None, report_pa
         for f in files:
             f.close()
         report.services = {n: p.returncode for n, p in {**procs, **router_proc}.items()}
-    records = collector.records if collector is not None else []
+    records, bad = collector.records() if collector is not None else ([], 0)
+    if bad:
+        report.problems.append(f"{bad} invalid message(s) on the bus")
     _fill(report, loaded, records, collector.final_time if collector is not None and report.finished else None)
     if report.error:
         for n, p in report.logs.items():
