@@ -99,6 +99,7 @@ def test_cli_run_with_only_the_sim(tmp_path):
     assert any(line.startswith("N/A  [2]") and "not evaluable yet" in line for line in lines)
     data = json.loads(rep.read_text())
     assert data["finished"] and data["passed"] == 2 and data["failed"] == 1
+    assert data["ticks"] == data["messages"]["clock"] == data["messages"]["perception/entities"] == 1201
     assert data["labels"]["t_question"] > data["labels"]["sally_leaves"]
     assert any(a["action"] == "put_in" and a["target"] == "box" for a in data["actions"])
 
