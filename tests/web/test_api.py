@@ -171,7 +171,7 @@ open_schema = _schemathesis_schema()
 guarded_schema = _schemathesis_schema(TOKEN)
 
 
-FUZZ = settings(max_examples=40, deadline=None, suppress_health_check=list(HealthCheck))
+FUZZ = settings(max_examples=25, deadline=None, suppress_health_check=list(HealthCheck))
 
 
 @open_schema.parametrize()

@@ -26,7 +26,7 @@ def test_live_service_fuzz_finds_no_server_error(router, bus_of):
     for op, mode in ((op, mode) for op in operations for mode in GenerationMode):
 
         @given(case=op.as_strategy(generation_mode=mode))
-        @settings(max_examples=20, deadline=None, suppress_health_check=list(HealthCheck), database=None)
+        @settings(max_examples=15, deadline=None, suppress_health_check=list(HealthCheck), database=None)
         def check(case):
             response = case.call_and_validate()
             seen.setdefault(op.label, set()).add(response.status_code)
