@@ -8,6 +8,8 @@
   :func:`hri.logic.apply` (the same action definitions as belief management and the planner). Values
   of unreachable states never influence reachable ones, so this equals value iteration on the
   Cartesian product of the values the domain allows, restricted to what can happen.
+  Of those predicates, only the facts found by regression from the goal are kept
+  (:func:`relevant_facts`): the entities the intention is about, not every object of the house.
 * **Actions.** The human's actions (4.4.3) that set a relevant predicate; others have ``Q = 0``.
 * **Reward.** ``R`` (default 1000, as in 4.4.3) on a transition into a goal state; goal states
   are absorbing with value 0.
@@ -68,6 +70,96 @@ def relevant_predicates(domain: Domain, intention: Intention) -> set[str]:
     return rel
 
 
+FEW = 2
+"""A precondition whose variable may take more values than this is treated as 'any value'."""
+
+
+def relevant_facts(domain: Domain, intention: Intention, human: str, entities: Mapping[str, list[str]],
+                   actions: Mapping[str, tuple]) -> set[tuple[str, str]]:
+    """The ``(subject, predicate)`` state variables the intention needs, by regression from its goal.
+
+    A fact is needed if it is in the goal, or in the preconditions of an action that can produce
+    a needed fact (an action's variables typed by its parameters, the actor being the human).
+    Subjects are constants, the actor, or typed parameters (restricted to what the produced fact
+    binds); a fact whose value could be any of many objects (holding *something*) does not pull
+    every object in. For Greg's DrinkWater only the glass, the bottle and Greg matter, not every
+    object of the house, and other agents' facts never enter one human's MDP.
+    """
+    needs: dict[tuple[str, str], set] = {}
+    others = set(entities.get("agent", ())) - {human}
+    static = {str(c[1]) for a in domain.actions.values() for c in a.preconditions if isinstance(c, list)} - {
+        str(q[1]) for a in domain.actions.values() for q in a.postconditions}
+
+    def add(key: tuple[str, str], values: set | None) -> bool:
+        old = needs.get(key)
+        if old is None:
+            needs[key] = set(values or ())
+            return True
+        if values and not values <= old:
+            old |= values
+            return True
+        return False
+
+    for cond in intention.goal:
+        if isinstance(cond, list):
+            subj = human if cond[0] == "$human" else cond[0]
+            if logic.is_var(subj):
+                continue
+            add((str(subj), str(cond[1])), None if logic.is_var(cond[2]) else {_canon(cond[2])})
+    changed = True
+    while changed:
+        changed = False
+        for action, actor in actions.values():
+            types = {f"${k}": t for k, t in action.parameters.items()}
+
+            def cands(term, restrict):
+                if not logic.is_var(term):
+                    return {_canon(term)}
+                if term in restrict:
+                    return restrict[term]
+                if term == f"${actor}":
+                    return {human}
+                if term in types:
+                    return set(entities.get(types[term], ()))
+                return None
+
+            for ps, pp, pv in action.postconditions:
+                for (ns, np_), vals in list(needs.items()):
+                    if np_ != pp:
+                        continue
+                    restrict: dict[str, set] = {f"${actor}": {human}}
+                    cs = cands(ps, restrict)
+                    if cs is not None and ns not in cs:
+                        continue
+                    if logic.is_var(ps):
+                        restrict[ps] = {ns}
+                    if logic.is_var(pv):
+                        cv = cands(pv, restrict)
+                        if vals:
+                            inter = vals if cv is None else (cv & vals)
+                            if not inter:
+                                continue
+                            restrict[pv] = inter
+                        elif cv is not None and pv not in restrict and pv != f"${actor}" and len(cv) > 1 \
+                                and any(isinstance(c, list) and c[0] == pv for c in action.preconditions):
+                            continue  # which one of many objects does not matter here
+                    elif vals and _canon(pv) not in vals:
+                        continue
+                    for cond in action.preconditions:
+                        if not isinstance(cond, list):
+                            continue
+                        qs, qp, qv = cond
+                        if cands(qs, restrict) is None and qp in static:
+                            changed |= add(("*", str(qp)), None)  # a fixed relation, e.g. 'next'
+                        subjects = {x for x in (cands(qs, restrict) or ()) if x == human or x not in others}
+                        values = cands(qv, restrict)
+                        if values is not None and logic.is_var(qv) and qv not in restrict and len(values) > FEW:
+                            values = None  # "holding something": which one does not matter
+                        for subj in subjects:
+                            changed |= add((str(subj), str(qp)), values)
+    return set(needs)
+
+
 def _canon(v: object) -> object:
     """Numbers compare by value across int/float/bool (capacity 1 == 1.0); keys need one spelling."""
     if isinstance(v, bool):
@@ -104,6 +196,7 @@ class HumanMDP:
             name: (a, actor) for name, (a, actor) in human_actions(domain, self.entities, human).items()
             if any(str(p[1]) in self.relevant for p in a.postconditions)
         }
+        self.keys = relevant_facts(domain, self.spec, human, self.entities, self.actions)
         self.states: list[StateKey] = []
         self.index: dict[StateKey, int] = {}
         self.edges: list[list[Edge]] = []
@@ -117,7 +210,8 @@ class HumanMDP:
     # -- states -------------------------------------------------------------------------------
     def project(self, state: logic.State) -> StateKey:
         """The belief state restricted to the relevant predicates."""
-        return tuple(sorted(((s, p, _canon(v)) for (s, p), v in state.items() if p in self.relevant), key=repr))
+        return tuple(sorted(((s, p, _canon(v)) for (s, p), v in state.items()
+                             if p in self.relevant and ((s, p) in self.keys or ("*", p) in self.keys)), key=repr))
 
     @staticmethod
     def as_state(key: StateKey) -> dict[tuple[str, str], object]:

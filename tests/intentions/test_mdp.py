@@ -143,3 +143,25 @@ def test_state_space_is_bounded():
     m = HumanMDP(domain(), "reorder_table", "greg", entities(), max_states=10)
     m.ensure(HUMAN_BELIEF)
     assert m.truncated and len(m.states) == 10
+
+
+def test_state_variables_are_the_thesis_ones():
+    """4.4.3: DrinkWater's S is Greg's place, the glass's and bottle's places and capacities."""
+    d, ents = domain(), entities()
+    dw = HumanMDP(d, "drink_water", "greg", ents)
+    assert {("greg", "isAt"), ("glass", "isAt"), ("bottle", "isAt"), ("glass", "capacity"),
+            ("bottle", "capacity")} <= dw.keys
+    assert not any(s == "robot" for s, _ in dw.keys)  # other agents are not part of Greg's MDP
+    rt = HumanMDP(d, "reorder_table", "greg", ents)
+    assert rt.keys == {("greg", "isAt"), ("glass", "isAt"), ("bottle", "isAt"), ("greg", "hasObject")}
+
+
+def test_only_the_objects_an_intention_is_about_enter_its_mdp():
+    from sim.loader import load_scenario
+
+    loaded = load_scenario("cookie")
+    ents = EntityTable.from_scenario(loaded).by_type
+    eat = HumanMDP(loaded.domain, "eat_cookie", "max", ents)
+    subjects = {s for s, _ in eat.keys}
+    assert {"cookie_box", "cookies", "max"} <= subjects
+    assert not subjects & {"bob", "robot", "mug", "book", "keys", "water_bottle"}
