@@ -71,8 +71,13 @@ class TickGate:
         bus.subscribe("sync/ack/{service}", self._on_ack)
 
     def _on_clock(self, clock: Clock, _: Delivery) -> None:
-        if clock.tick <= self.last_done:
-            return
+        if clock.tick == self.last_done:
+            return  # a duplicate of the tick just closed
+        if clock.tick < self.last_done or (self.pending is not None and clock.tick < self.pending.tick):
+            log.info("%s: clock went back to tick %d: a new run; lockstep state reset", self.service, clock.tick)
+            self.acks.clear()
+            self.pending = None
+            self.last_done = -1
         if self.pending is not None:  # realtime: the next tick arrived first, finish the old one
             self._fire()
         parts = frozenset(getattr(clock, "participants", ()) or ())

@@ -86,3 +86,14 @@ def test_realtime_clock_overtaking_closes_previous_tick():
     sim.publish("clock", Clock(tick=2, time=0.10, dt=0.05, mode="realtime", participants=parts))
     assert closed == [1]
     assert net.messages("sync/ack/{service}") == []
+
+
+def test_a_restarted_clock_source_starts_a_new_run():
+    """The simulator restarted (e.g. by hri up): ticks from 0 again must not be ignored."""
+    net = FakeNetwork()
+    sim, bm = FakeBus("sim", network=net), FakeBus("belief_management", network=net)
+    closed = []
+    TickGate(bm, "belief_management", lambda c: closed.append(c.tick))
+    for t in (0, 1, 2, 0, 1):
+        sim.publish("clock", Clock(tick=t, time=t * 0.05, dt=0.05, participants=["belief_management"]))
+    assert closed == [0, 1, 2, 0, 1]
