@@ -42,7 +42,8 @@ def register(sub, add_common) -> None:
     p.add_argument("--services", help="--check: comma-separated services to start (default: from the recording)")
     p.add_argument("--logs", help="--check: keep the services' logs in this directory")
     p.add_argument("--save", help="--check: also write what the replayed services published into this MCAP file")
-    p.add_argument("--ack-timeout", type=float, default=30.0, help="seconds to wait for a tick's acks")
+    p.add_argument("--ack-timeout", type=float, default=None,
+                   help="seconds to wait for a tick's acks (default 30; --check: 120, a check is not a race)")
     add_common(p)
     p.set_defaults(func=cmd_replay)
 
@@ -137,7 +138,7 @@ def cmd_replay(args) -> int:
         with ZenohBus("replay", s) as bus:
             running = (lambda: bus.alive_services(timeout=1.0)) if speed == 0 else None
             r = Replayer(bus, ns, speed=speed, keys=keys, window=window, with_acks=args.with_acks,
-                         running=running, ack_timeout=args.ack_timeout, stop=stop)
+                         running=running, ack_timeout=args.ack_timeout or 30.0, stop=stop)
             stats = r.run(rec.messages())
             bus.wait_idle(2.0)
     except Exception as exc:  # no router, ...
@@ -154,7 +155,7 @@ def _check(args, rec: Recording, keys: KeyFilter, window: Window) -> int:
     logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(name)s: %(message)s", stream=sys.stderr)
     services = [x.strip() for x in args.services.split(",") if x.strip()] if args.services else None
     try:
-        result = run_check(rec.path, services=services, keys=keys, window=window, ack_timeout=args.ack_timeout,
+        result = run_check(rec.path, services=services, keys=keys, window=window, ack_timeout=args.ack_timeout or 120.0,
                            log_dir=Path(args.logs) if args.logs else None,
                            save=Path(args.save) if args.save else None)
     except RecordingError as exc:
