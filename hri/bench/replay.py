@@ -152,7 +152,7 @@ def _recording_runs(quick: bool, tmp: Path) -> list[Result]:
             _wait_alive(sub, "recorder")
             received, achieved = _send(ctx, endpoint, sub, n, rate, "loss")
             _stop(rec)
-            recording = Recording(out)
+            recording = Recording(out).scan()
             recorded = _count(out, "loss ")
             end = recording.metadata.get("hri.recording.end", {})
             results.append(Result("record_lost_messages", float(n - recorded), "messages", 0.0,
