@@ -16,7 +16,9 @@
 * **Solver.** Deterministic transitions ("most likely effects", 4.3.1) stored as an index tensor
   ``next[action, state]`` (-1 where the action is not applicable); vectorised value iteration with
   numpy. Solved once per (intention, domain, human, entity set) and cached; asking about a new
-  belief state extends the state space and re-solves.
+  belief state extends the state space and re-solves. Each extension explores at most
+  ``recognition.max_states`` new states, nearest first: beyond that frontier values count as 0,
+  which only shortens the horizon of very long plans.
 
 ``P(a | I_i) = Q_i(s, a) / sum_b Q_i(s, b)`` (formula 4.1) is :meth:`HumanMDP.action_distribution`.
 """
@@ -229,6 +231,8 @@ class HumanMDP:
         return i
 
     def _explore(self, start: StateKey) -> None:
+        """Breadth-first from ``start``, at most ``max_states`` new states (nearest first)."""
+        budget = len(self.states) + self.max_states
         frontier = deque([self._add(start)])
         while frontier:
             i = frontier.popleft()
@@ -242,7 +246,7 @@ class HumanMDP:
                         continue
                     j = self.index.get(key)
                     if j is None:
-                        if len(self.states) >= self.max_states:
+                        if len(self.states) >= budget:
                             self.truncated = True
                             continue
                         j = self._add(key)
