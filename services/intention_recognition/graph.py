@@ -13,7 +13,8 @@ Layers (4.2): context nodes -> intention nodes -> action node -> observation nod
   0.69 in 4.4.4, test 2), where a single categorical intention weighted by ``p_i`` would give 0.6.
   An intention whose MDP finds no way to its goal in the belief state gets ``P(true | only I_i) =
   0`` in the exclusive-or node, so its posterior is exactly zero (the behaviour discussed in 5.3).
-  If no intention is achievable the graph falls back to the context priors alone.
+  If no intention is achievable every intention gets 0 and the actions are inferred from the
+  observations alone, as with no intentions (4.2.5).
 * Actions are one categorical node ``action`` whose states are the grounded actions applicable in
   the belief model; ``P(action = a | only I_i true) = Q_i(s, a) / sum_b Q_i(s, b)`` (formula 4.1),
   uniform for the combinations the exclusive-or node rules out. Sums over actions are 1 by
@@ -173,8 +174,10 @@ class IntentionGraph:
         self.actions = list(actions)
         self.action_ids = [a.id for a in self.actions]
         self.achievable = {i.name: action_given_intention.get(i.name) is not None for i in self.intentions}
+        self.fallback: IntentionGraph | None = None
         if self.intentions and not any(self.achievable.values()):
-            self.achievable = {i.name: True for i in self.intentions}
+            self.fallback = IntentionGraph(contexts, [], actions, {}, toward_table=toward_table,
+                                           distance_table=distance_table)
         self.p_action: dict[str, np.ndarray] = {}
         uniform = np.full(len(self.actions), 1.0 / len(self.actions))
         for i in self.intentions:
@@ -188,6 +191,8 @@ class IntentionGraph:
     # -- pgmpy --------------------------------------------------------------------------------
     def model(self):
         """The pgmpy network (built lazily: pgmpy is slow to import and to build)."""
+        if self.fallback is not None:
+            return self.fallback.model()
         if self._model is None:
             self._model = self._build()
         return self._model
@@ -275,6 +280,10 @@ class IntentionGraph:
 
     def query(self, contexts: Mapping[str, object], observations: Mapping[tuple[str, str], object]) -> Posterior:
         """Exact posteriors with pgmpy's variable elimination."""
+        if self.fallback is not None:
+            post = self.fallback.query(contexts, observations)
+            post.intentions = {i.name: 0.0 for i in self.intentions}
+            return post
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", FutureWarning)
             from pgmpy.inference import VariableElimination
@@ -299,6 +308,10 @@ class IntentionGraph:
         Thanks to the exclusive-or node only "exactly one intention" worlds have weight, so the sum
         runs over (context values) x (which intention) x (action): small for the graphs of ch. 4-5.
         """
+        if self.fallback is not None:
+            post = self.fallback.enumerate(contexts, observations)
+            post.intentions = {i.name: 0.0 for i in self.intentions}
+            return post
         ev = self._evidence(contexts, observations)
         observed = [(b.id, kind, obs_states(kind).index(ev[obs_node(b.id, kind)]))
                     for b in self.actions for kind in b.observations if obs_node(b.id, kind) in ev]

@@ -67,6 +67,8 @@ def select(probs: Mapping[str, float], delta1: float, delta2: float) -> tuple[st
         return None, False
     best = max(sorted(probs), key=lambda k: probs[k])
     p = probs[best]
+    if p <= 0:
+        return None, False
     ok = p > delta1 and all(p > q + delta2 for k, q in probs.items() if k != best)
     return best, ok
 

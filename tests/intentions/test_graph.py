@@ -85,10 +85,13 @@ def test_unachievable_intention_has_zero_probability():
     assert g.enumerate({"hot_day": True}, APPROACH_TABLE).intentions == pytest.approx(post.intentions)
 
 
-def test_no_achievable_intention_falls_back_to_the_priors():
+def test_no_achievable_intention_gives_zeros_and_actions_from_geometry():
+    """5.3: no strategy, probability zero; the actions are still inferred (4.2.5)."""
     g = greg_graph({"drink_water": None, "reorder_table": None})
     post = g.query({"hot_day": True, "already_drank": False}, APPROACH_TABLE)
-    assert post.intentions["drink_water"] == pytest.approx(0.36 / 0.52)
+    assert post.intentions == {"drink_water": 0.0, "reorder_table": 0.0}
+    assert post.actions["move(greg,table)"] > 0.9
+    assert g.enumerate({}, APPROACH_TABLE).actions == pytest.approx(post.actions)
 
 
 def test_pgmpy_and_enumeration_agree_on_random_evidence():

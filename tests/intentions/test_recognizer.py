@@ -21,6 +21,7 @@ def test_select_applies_both_thresholds():
     assert select({"a": 0.45, "b": 0.3, "c": 0.25}, 0.5, 0.1) == ("a", False)  # delta_1 missed
     assert select({"a": 0.5, "b": 0.5}, 0.4, 0.0) == ("a", False)       # ties never pass
     assert select({}, 0.5, 0.1) == (None, False)
+    assert select({"a": 0.0, "b": 0.0}, 0.5, 0.1) == (None, False)  # nothing achievable
 
 
 def run_to_glass(**cfg):
