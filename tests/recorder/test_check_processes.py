@@ -104,7 +104,8 @@ def test_recorded_sally_anne_run_replays_identically(tmp_path):
     assert rec.status == "complete", rec.problems()
     ticks = sum(1 for m in rec.messages() if m.key.endswith("/clock"))
     facts = sum(1 for m in rec.messages() if m.key.endswith("/world/facts"))
-    assert ticks > 100 and facts == ticks, (ticks, facts)
+    frames = sum(1 for m in rec.messages() if m.key.endswith("/perception/entities"))
+    assert ticks > 100 and facts == ticks and frames == ticks, (ticks, facts, frames)
     res = check(out)
     assert res.returncode == 0, res.stdout[-6000:] + res.stderr[-3000:]
     assert f"replayed {ticks} ticks" in res.stdout and "IDENTICAL" in res.stdout
