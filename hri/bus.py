@@ -259,6 +259,13 @@ def zenoh_config(settings, mode: str = "client"):
     conf = zenoh.Config()
     conf.insert_json5("mode", json.dumps(mode))
     conf.insert_json5("scouting/multicast/enabled", "false")
+    # A subscriber whose Python callbacks wait for the GIL (a long tick) makes the router block on
+    # its link; zenoh closes a link blocked for 5 s, and the service silently loses messages.
+    # Lockstep prefers backpressure: wait up to a minute before giving up on a slow peer.
+    conf.insert_json5("transport/link/tx/queue/congestion_control/block/wait_before_close", "60000000")
+    # Shared memory is on by default for payloads over 3 KiB; loopback TCP is fast enough and one
+    # transport keeps the ordering argument of the lockstep barrier simple (docs/architecture.md).
+    conf.insert_json5("transport/shared_memory/enabled", "false")
     if mode == "router":
         conf.insert_json5("listen/endpoints", json.dumps(list(settings.listen)))
     else:
