@@ -113,11 +113,46 @@ def action_id(name: str, action: Action, binding: Mapping[str, object]) -> str:
     return f"{name}({','.join(str(binding[f'${p}']) for p in action.parameters)})"
 
 
+def bindings(action: Action, state: logic.State, entities: Mapping[str, list[str]],
+             fixed: Mapping[str, object]) -> list[dict[str, object]]:
+    """The bindings :func:`hri.logic.groundings` gives, found precondition-first.
+
+    The positive preconditions are matched against the state first (they bind most parameters
+    directly), then the remaining parameters are enumerated by type and the ``not`` / ``neq``
+    conditions checked. Much faster than enumerating every typed combination first when the
+    state is small, which is what the MDPs do thousands of times.
+    """
+    positives = [c for c in action.preconditions if isinstance(c, list)]
+    negatives = [c for c in action.preconditions if not isinstance(c, list)]
+    start = {f"${k}": v for k, v in fixed.items()}
+    params = list(action.parameters.items())
+    out, seen = [], set()
+    for b in logic.satisfy(positives, state, start):
+        if any(f"${p}" in b and b[f"${p}"] not in entities.get(t, ()) for p, t in params):
+            continue
+        free = [(p, t) for p, t in params if f"${p}" not in b]
+
+        def rec(i: int, cur: dict) -> None:
+            if i == len(free):
+                for full in logic.satisfy(negatives, state, cur):
+                    key = tuple(str(full[f"${p}"]) for p, _ in params)
+                    if key not in seen:
+                        seen.add(key)
+                        out.append(full)
+                return
+            p, t = free[i]
+            for ent in entities.get(t, ()):
+                rec(i + 1, {**cur, f"${p}": ent})
+
+        rec(0, dict(b))
+    return out
+
+
 def ground(name: str, action: Action, actor: str, human: str, state: logic.State,
            entities: Mapping[str, list[str]]) -> list[GroundedAction]:
     """Every grounding of ``action`` performed by ``human`` whose preconditions hold in ``state``."""
     out = []
-    for b in logic.groundings(action, state, entities, fixed={actor: human}):
+    for b in bindings(action, state, entities, {actor: human}):
         params = {f"${p}": b[f"${p}"] for p in action.parameters}
         target = b.get(action.target)
         out.append(GroundedAction(action_id(name, action, params), name, tuple(sorted(params.items())),

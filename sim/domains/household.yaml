@@ -334,7 +334,7 @@ recognition:
   delta1: 0.5
   delta2: 0.25
   sigma: 0.2
-  max_states: 800      # per exploration: keeps a tick short in the user-study house
+  max_states: 4000     # per exploration: keeps a tick short in the user-study house
 
 methods:
   - task: bring

@@ -165,3 +165,27 @@ def test_only_the_objects_an_intention_is_about_enter_its_mdp():
     subjects = {s for s, _ in eat.keys}
     assert {"cookie_box", "cookies", "max"} <= subjects
     assert not subjects & {"bob", "robot", "mug", "book", "keys", "water_bottle"}
+
+
+def test_fast_groundings_equal_hri_logic():
+    """entities.bindings finds exactly the groundings of hri.logic.groundings."""
+    from hri import logic
+    from sim.loader import load_scenario
+    from services.intention_recognition.entities import bindings
+
+    cases = [(domain(), entities(), "greg", s) for s in (HUMAN_BELIEF, ROBOT_BELIEF,
+                                                          {**HUMAN_BELIEF, ("greg", "isAt"): "table"})]
+    loaded = load_scenario("cookie")
+    state = {(o.id, "isAt"): "table" for o in loaded.world.objects}
+    state.update({("max", "isAt"): "table", ("max", "hasObject"): "none", ("cookie_box", "isOpen"): True,
+                  ("cookie_box", "capacity"): 1.0, ("max", "isInRoom"): "living_room"})
+    cases.append((loaded.domain, EntityTable.from_scenario(loaded).by_type, "max", state))
+    for d, ents, human, st in cases:
+        for name, action in d.actions.items():
+            actor = next((p for p, t in action.parameters.items() if human in ents.get(t, ())), None)
+            if actor is None:
+                continue
+            want = {tuple(str(b[f"${p}"]) for p in action.parameters)
+                    for b in logic.groundings(action, st, ents, fixed={actor: human})}
+            got = {tuple(str(b[f"${p}"]) for p in action.parameters) for b in bindings(action, st, ents, {actor: human})}
+            assert got == want, name
