@@ -18,9 +18,9 @@ Inference never stops once an intention is selected, so a human who changes his 
 (4.5). With ``use_intentions=False`` the graph has only actions and observations (4.2.5).
 
 **Initial beliefs (5.2.2.1).** "At the start of the scenario the system assumes that [humans] have
-the same belief model as itself." A partially observable fact that the human's model lacks (no
-rule of 3.5 can ever give it to him) is taken from the robot's model as it was when the human was
-first seen; facts belief management does provide always win.
+the same belief model as itself." A fact the human's model lacks (the water in an opaque bottle,
+which no rule of 3.5 can give him; the mug hidden behind a box) is taken from the robot's model
+as it was when the human was first seen; facts belief management does provide always win.
 """
 
 from __future__ import annotations
@@ -33,7 +33,6 @@ from dataclasses import dataclass, field
 from hri import logic
 from schemas.actions import DetectedAction, Triple
 from schemas.domain import Domain
-from schemas.enums import Observability
 from schemas.facts import Divergence
 from schemas.intentions import DivergentBeliefWarning, IntentionEstimate
 
@@ -125,7 +124,6 @@ class HumanRecognizer:
         self.warned: set[tuple] = set()
         self.counter = 0
         self.initial: dict[tuple[str, str], object] | None = None
-        self.hidden = {p for p, a in domain.attributes.items() if a.observability is Observability.PARTIALLY}
 
     # -- inputs -------------------------------------------------------------------------------
     def set_belief(self, agent: str, state: dict[tuple[str, str], object], *, present: bool = True) -> None:
@@ -151,7 +149,7 @@ class HumanRecognizer:
     # -- one tick -----------------------------------------------------------------------------
     def step(self, now: float, contexts: Mapping[str, object]) -> StepResult | None:
         if self.initial is None and self.present and self.human in self.beliefs and self.robot in self.beliefs:
-            self.initial = {k: v for k, v in self.beliefs[self.robot].items() if k[1] in self.hidden}
+            self.initial = dict(self.beliefs[self.robot])
         source = self.human if self.belief_source == "human" else self.robot
         state = self.belief(source, now)
         if state is None or not self.present:

@@ -2,9 +2,9 @@
 #
 # On the table a box hides what is behind it (the book, the mug, and later the keys) from people
 # coming from the hallway, while the sofa sees it. Intentions: TakeMug, TakeKeys, ReadBook.
-#   1. Contextual clues: Max comes in a hurry (TimeToLeave = true). He has not seen the keys, so
-#      the system gives TakeKeys little weight; the users of 5.3 did the opposite (the
-#      discrepancy the thesis discusses: no strategy, probability zero).
+#   1. Contextual clues: Max comes in a hurry (TimeToLeave = true). In this world the keys are on
+#      the table from the start and the robot assumes Max knows what it knows (5.2.2.1), so
+#      TakeKeys leads (in the thesis the keys only came later: no strategy, probability 0, 5.3).
 #   2. Divergent-belief event: Max, at the table, takes the keys and puts them down behind the box,
 #      then leaves; Bob comes from the sofa, takes the keys and leaves with them.
 #   3. Divergent belief Max: Max comes back in a hurry. He believes the keys on the table: TakeKeys
@@ -50,9 +50,9 @@ timeline:
   - {agent: max, do: walk_to, target: table}
   - {do: label, label: db_max_at_table}
 expect:
-  - name: "contextual clues: keys Max has not seen get little weight (5.3)"
+  - name: "contextual clues: in a hurry, TakeKeys leads (Max is assumed to know the room, 5.2.2.1)"
     at: contextual_at_table
-    intention: {human: max, max: {take_keys: 0.2}}
+    intention: {human: max, most_likely: take_keys}
   - name: "event: Max putting the keys down behind the box is detected"
     within: 30.0
     after: contextual_at_table

@@ -188,8 +188,8 @@ def test_taking_back_needs_a_new_approach():
     assert [d.action for d in r.detected] == ["move", "take", "place", "take"]
 
 
-def test_initial_beliefs_default_to_the_robots_for_hidden_facts():
-    """5.2.2.1: a human first seen gets the robot's partially observable facts his model lacks."""
+def test_initial_beliefs_default_to_the_robots():
+    """5.2.2.1: a human first seen is assumed to share the robot's model where his own is silent."""
     r = GregRun()
     r.beliefs["greg"] = {k: v for k, v in HUMAN_BELIEF.items() if k != ("bottle", "capacity")}
     r.beliefs["robot"] = {**ROBOT_BELIEF, ("bottle", "capacity"): 1.0}  # full when Greg is first seen
@@ -201,4 +201,6 @@ def test_initial_beliefs_default_to_the_robots_for_hidden_facts():
     r.beliefs["greg"][("bottle", "capacity")] = "unknown"  # what belief management says wins
     r.step()
     assert r.rec.belief("greg", r.t)[("bottle", "capacity")] == "unknown"
-    assert ("greg", "isAt") not in r.rec.initial  # fully observable facts are left to perception
+    del r.beliefs["greg"][("glass", "isAt")]  # not seen yet: assumed as the robot first knew it
+    r.step()
+    assert r.rec.belief("greg", r.t)[("glass", "isAt")] == "table"
