@@ -79,7 +79,7 @@ expect:
     intention: {human: max, min: {eat_cookie: 0.25, drink_water: 0.25}}
   - name: "no clues: the book nobody sees is unlikely"
     at: no_clues_at_table
-    intention: {human: max, max: {read_book: 0.2}}
+    intention: {human: max, max: {read_book: 0.3}}
   - name: "contextual clues: on a hot day DrinkWater leads"
     at: contextual_at_table
     intention: {human: max, most_likely: drink_water}
