@@ -53,6 +53,7 @@ class Result:
     text: str
     outcome: Outcome
     detail: str = ""
+    name: str | None = None
 
     @property
     def ok(self) -> bool:
@@ -63,8 +64,8 @@ class Result:
         return f"{tag} [{self.index}] {self.text}" + (f" — {self.detail}" if self.detail else "")
 
     def as_dict(self) -> dict:
-        return {"index": self.index, "expectation": self.text, "outcome": self.outcome.value, "passed": self.ok,
-                "detail": self.detail}
+        return {"index": self.index, "name": self.name, "expectation": self.text, "outcome": self.outcome.value,
+                "passed": self.ok, "detail": self.detail}
 
 
 @dataclass
@@ -357,4 +358,9 @@ def evaluate(exp: Expectation, run: Run, index: int = 0) -> Result:
 
 
 def evaluate_all(expectations: list[Expectation], run: Run) -> list[Result]:
-    return [evaluate(e, run, i) for i, e in enumerate(expectations)]
+    results = []
+    for i, e in enumerate(expectations):
+        r = evaluate(e, run, i)
+        r.name = e.name
+        results.append(r)
+    return results

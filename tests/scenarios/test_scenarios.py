@@ -1,7 +1,11 @@
 """Every scenario file of sim/scenarios/ runs through the same machinery as `hri scenario run`.
 
 One router serves every run (each run has its own namespace); the services are the real ones,
-as separate processes in lockstep. A scenario passes only when every expectation holds.
+as separate processes in lockstep. A scenario passes only when every expectation holds, except
+the expectations listed in KNOWN_FAILING: those are evaluated too and must still FAIL (strict),
+so a fix shows up as a test failure asking to remove the entry, and a listed gap can never hide
+a regression of the other expectations. `hri scenario run` itself knows nothing of this table and
+exits non-zero for these scenarios.
 """
 
 from __future__ import annotations
@@ -13,6 +17,10 @@ from hri.scenario_runner import run_scenario
 from sim.loader import list_scenarios
 
 pytestmark = [pytest.mark.slow, pytest.mark.integration]
+
+KNOWN_FAILING: dict[str, dict[str, str]] = {
+    # scenario -> {expectation name: why it fails today}; see the issue notes and docs/intentions.md.
+}
 
 
 @pytest.fixture(scope="module")
@@ -43,5 +51,11 @@ def test_scenario(name, shared_router, tmp_path):
     report = run_scenario(name, router=shared_router, log_dir=tmp_path, report_path=tmp_path / "report.json",
                           timeout=840)
     lines = "\n".join(report.problems[:10] + report.lines())
-    assert report.finished, lines
-    assert report.ok, f"{report.summary()}\n{lines}"
+    assert report.finished and not report.error, lines
+    known = KNOWN_FAILING.get(name, {})
+    names = {r.name for r in report.results}
+    assert set(known) <= names, f"KNOWN_FAILING names expectations that do not exist: {set(known) - names}"
+    unexpected = [r.line() for r in report.results if not r.ok and r.name not in known]
+    fixed = [r.name for r in report.results if r.ok and r.name in known]
+    assert not unexpected, f"{report.summary()}\n{lines}"
+    assert not fixed, f"now passing, remove from KNOWN_FAILING: {fixed}"
