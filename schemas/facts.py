@@ -47,6 +47,12 @@ class FactFrame(Message):
     perceived_attributes: dict[str, dict[str, list[str]]] = Field(
         default_factory=dict, description="Per agent, per entity: attributes the agent can perceive now."
     )
+    hidden_places: dict[str, dict[str, list[str]]] = Field(
+        default_factory=dict,
+        description="Per agent, per object the agent does not see: the places (support or location ids) "
+        "where the object last lay whose spot the agent does not see now (occluded or out of view), "
+        "so that a belief putting the object there is not contradicted (3.5 valid).",
+    )
 
 
 class BeliefModel(Message):

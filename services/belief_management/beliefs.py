@@ -21,7 +21,9 @@ attribute, computed by situation assessment into ``FactFrame.perceived_attribute
 ``valid(p, H)``: p does not contradict H's perception: ``MUG isOn TABLE`` is invalid for an agent
 who sees the table (the mug is not there, since he does not see it); ``BALL isIn BASKET`` is
 invalid only for an agent who sees inside the basket; a location fact about an entity that H
-believes hidden in a container whose inside H does not see stays valid.
+believes hidden in a container whose inside H does not see stays valid; and so does one whose
+place H sees but not the spot of it where the object lay (``FactFrame.hidden_places``: the keys
+behind the box on the table, seen from the hallway, 5.1.3).
 """
 
 from __future__ import annotations
@@ -50,6 +52,7 @@ class Perception:
 
     visible: frozenset[str]
     attributes: dict[str, frozenset[str]]
+    hidden_places: dict[str, frozenset[str]] = field(default_factory=dict)
 
     def obs(self, subject: str, predicate: str) -> bool:
         return predicate in self.attributes.get(subject, ())
@@ -62,7 +65,12 @@ class Perception:
         if agent not in frame.perceived:
             return None
         return cls(visible=frozenset(frame.perceived[agent]),
-                   attributes={e: frozenset(a) for e, a in frame.perceived_attributes.get(agent, {}).items()})
+                   attributes={e: frozenset(a) for e, a in frame.perceived_attributes.get(agent, {}).items()},
+                   hidden_places={o: frozenset(p) for o, p in frame.hidden_places.get(agent, {}).items()})
+
+    def sees_place_of(self, subject: str, place: str) -> bool:
+        """Whether the agent sees ``place`` and the spot of it where ``subject`` last lay."""
+        return place in self.visible and place not in self.hidden_places.get(subject, ())
 
 
 @dataclass
@@ -231,7 +239,7 @@ class BeliefManager:
             c = hb.get((s, "isIn"))
             if c is not None and self.is_entity(c.value) and c.value != v and not perc.sees_inside(c.value):
                 return True  # believed hidden in a container whose inside the agent does not see
-            return v not in perc.visible
+            return not perc.sees_place_of(s, v)  # type: ignore[arg-type]
         return True
 
     # -- outputs --------------------------------------------------------------------------------

@@ -123,6 +123,7 @@ class SituationAssessment(PerspectiveTaking):
         self._see_inside: dict[str, set[str]] = {}
         self._loc_rooms: dict[str, str | None] = {}
         self._touches: set[tuple[str, str]] = set()
+        self._rest: dict[tuple[str, str], Vec] = {}
         self._attr_cache: dict = {}
         self._obs_cache: dict[str, Observability] = {}
         self._observability = {a: attr.observability for a, attr in self.domain.attributes.items()}
@@ -242,8 +243,10 @@ class SituationAssessment(PerspectiveTaking):
                     raw[(tid, k)] = v
         self._see_inside = self._inside_views(agents, visible, raw)
         perceived, perceived_attrs = self._perception(agents, visible, raw)
+        self._remember_rest(objects, raw)
+        hidden = self._hidden_places(agents, visible)
         return FactFrame(tick=frame.tick, facts=self._facts(raw, t), perceived=perceived,
-                         perceived_attributes=perceived_attrs)
+                         perceived_attributes=perceived_attrs, hidden_places=hidden)
 
     def _facts(self, raw: dict[tuple[str, str], Value], t: float) -> list[Fact]:
         out: list[Fact] = []

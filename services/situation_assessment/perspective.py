@@ -147,6 +147,52 @@ class PerspectiveTaking:
                 seen[aid].add(agents[aid].room)
         return seen
 
+    # -- where unseen objects last lay (3.5, the valid predicate) ----------------------------------
+    def _remember_rest(self, objects: list[Body], raw: dict[tuple[str, str], Value]) -> None:
+        """Remember, per object and place (its ``isOn`` support and ``isAt`` location), where the
+        object last lay there free (not held, not inside a container)."""
+        for b in objects:
+            if b.kind != "object" or self._held.get(b.id) or raw.get((b.id, "isIn"), "none") != "none":
+                continue
+            for pred in ("isOn", "isAt"):
+                v = raw.get((b.id, pred))
+                if isinstance(v, str) and v != "none" and (v in self.scene.bodies or v in self.locations):
+                    self._rest[(b.id, v)] = b.position
+
+    def _hidden_places(self, agents: dict[str, AgentState], visible: dict[str, set[str]]) -> dict[str, dict[str, list[str]]]:
+        """Per agent, per object it does not see: the places it sees (furniture or location) where
+        the object last lay, but whose spot (where the object lay) it does not see: out of its field
+        of view, in another room, or occluded. A belief putting the object there does not contradict
+        the agent's perception (3.5, ``valid``): the keys behind the box stay on the table for Max."""
+        starts: list[Vec] = []
+        ends: list[Vec] = []
+        jobs: list[tuple[str, str, str, str | None]] = []
+        out: dict[str, dict[str, list[str]]] = {}
+
+        def hide(aid: str, oid: str, place: str) -> None:
+            out.setdefault(aid, {}).setdefault(oid, []).append(place)
+
+        for aid, seen in visible.items():
+            a = agents[aid]
+            for (oid, place), pos in sorted(self._rest.items()):
+                if oid in seen or place not in seen:
+                    continue
+                spot = (pos[0], pos[1], pos[2] + 0.03)
+                furniture = self.locations[place].furniture if place in self.locations else place
+                if (self.rooms and self.room_of(spot) not in (None, a.room)) or not self._in_fov(a, spot):
+                    hide(aid, oid, place)
+                    continue
+                starts.append(self._ray_start(aid, a.eye, spot))
+                ends.append(spot)
+                jobs.append((aid, oid, place, furniture))
+        for (aid, oid, place, furniture), hit in zip(jobs, self.scene.cast(starts, ends)):
+            if hit is not None and hit not in (oid, furniture):
+                hide(aid, oid, place)
+        for places in out.values():
+            for oid in places:
+                places[oid] = sorted(set(places[oid]))
+        return out
+
     def _start_fraction(self, aid: str, origin: np.ndarray, d: np.ndarray, L: np.ndarray) -> np.ndarray:
         """Where rays from an agent's eye or shoulder start, as fractions of ``d`` (N,3): 30 cm out
         (never past half-way), and for a ray going down through the top of the agent's own torso,
