@@ -68,6 +68,10 @@ class Step(Strict):
         default=None, description="Domain action this step performs, told as ground truth (e.g. 'take')."
     )
     parameters: dict[str, str] = Field(default_factory=dict)
+    spot: XY | None = Field(
+        default=None,
+        description="place: the point (x, y) to aim for; the object goes to the free spot of the support nearest to it.",
+    )
 
     @model_validator(mode="after")
     def _fields(self) -> "Step":

@@ -235,7 +235,8 @@ class Timeline:
             spot = st.free_spot(None, agent.xy, radius, oid, around=(loc.position[0], loc.position[1]))
             z, relation = hz, "floor"
         else:
-            spot = st.free_spot(support, agent.hand[:2], radius, oid)
+            aim = tuple(run.step.spot) if run.step.spot is not None else agent.hand[:2]
+            spot = st.free_spot(support, aim, radius, oid)
             z, relation = st._top(support) + hz, "on"
         goal = (spot[0], spot[1], z)
         if not agent.can_reach(goal, 0.15):

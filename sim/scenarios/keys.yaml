@@ -37,7 +37,7 @@ timeline:
   # 2. the divergent-belief event
   - {agent: max, do: walk_to, target: chair}
   - {agent: max, do: take, object: keys}
-  - {agent: max, do: place, object: keys, target: table}
+  - {agent: max, do: place, object: keys, target: table, spot: [3.35, 2.45]}   # behind the box (5.1.3)
   - {agent: max, do: leave}
   - {do: label, label: max_left}
   - {agent: bob, do: walk_to, target: table, at: 40.0}
