@@ -244,6 +244,8 @@ class HumanRecognizer:
             self.selected_at[best] = now
         recent = [best] if best is not None and best not in self.blocked and \
             now - self.selected_at.get(best, -math.inf) <= SELECTION_MEMORY else []
+        if not recent:
+            recent = self._at_hand(by_id, probs, best)
         for aid in recent:
             g = by_id[aid]
             action = self.domain.actions[g.name]
@@ -262,6 +264,36 @@ class HumanRecognizer:
                 else:
                     return self._performed(g, now, now, probs[aid])
         return None
+
+    def _at_hand(self, by_id: dict[str, GroundedAction], probs: Mapping[str, float], best: str | None) -> list[str]:
+        """The hand action selected among those whose geometry agrees (4.2.4 rules, conditioned).
+
+        On a crowded table several actions are possible at once (open or take the cookie box,
+        take the bottle next to it) and the hand dwells at its target only briefly, so the
+        posterior over *all* actions rarely passes delta_1 / delta_2 while the hand is within
+        sigma. Conditioning the action posterior on what the geometry shows (the hand is within
+        sigma of the target, not receding) and applying the same thresholds selects among the
+        actions that can be the one being performed. The action must still be the IG's most likely
+        one: a hand passing near an object on its way to another does not take it.
+        """
+        s = self.settings
+        cands: dict[str, float] = {}
+        for aid, g in by_id.items():
+            obs = self.domain.actions[g.name].observation
+            if obs == "body" or aid in self.blocked:
+                continue
+            d = self.tracker.contact_distance(self.human, obs, g.target)
+            if d is not None and d <= s.sigma and not self.tracker.receding(self.human, obs, g.target):
+                cands[aid] = probs.get(aid, 0.0)
+        total = sum(cands.values())
+        if total <= 0:
+            return []
+        if best not in cands:
+            return []
+        best, ok = select({k: v / total for k, v in cands.items()},
+                          s.action_delta1 if s.action_delta1 is not None else s.delta1,
+                          s.action_delta2 if s.action_delta2 is not None else s.delta2)
+        return [best] if ok and best is not None else []
 
     def _radius(self, target: str | None) -> float:
         return self.location_radius.get(target or "", 0.0)

@@ -47,6 +47,7 @@ timeline:
   - {do: label, label: event}
   - {agent: max, do: walk_to, target: table}
   - {agent: max, do: open, target: cookie_box}
+  - {agent: max, do: retract}   # the hand leaves the lid before reaching in: a new approach (4.2.4)
   - {agent: max, do: reach, target: cookie_box, action: eat_cookie, parameters: {box: cookie_box, location: table}}
   - {agent: max, do: retract}
   - {agent: max, do: close, target: cookie_box}
@@ -55,6 +56,7 @@ timeline:
   - {agent: bob, do: take, object: cookies}
   - {agent: bob, do: walk_to, target: table}
   - {agent: bob, do: open, target: cookie_box}
+  - {agent: bob, do: retract}   # the hand leaves the lid before reaching in: a new approach (4.2.4)
   - {agent: bob, do: reach, target: cookie_box, action: fill_box, parameters: {box: cookie_box, supply: cookies, location: table}}
   - {agent: bob, do: retract}
   - {agent: bob, do: place, object: cookies, target: table}
