@@ -15,7 +15,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from .enums import Observability
+from .enums import DistanceClass, Observability
 from .facts import Value
 
 Term = str | float | bool
@@ -210,6 +210,16 @@ class DistanceThresholds(Strict):
         if not self.close < self.medium < self.far:
             raise ValueError("thresholds must satisfy close < medium < far")
         return self
+
+    def classify(self, distance: float) -> DistanceClass:
+        """The distance class of ``distance`` metres (3.4, 4.2.3)."""
+        if distance <= self.close:
+            return DistanceClass.CLOSE
+        if distance <= self.medium:
+            return DistanceClass.MEDIUM
+        if distance <= self.far:
+            return DistanceClass.FAR
+        return DistanceClass.OUT_OF_RANGE
 
 
 class Domain(Strict):

@@ -21,8 +21,8 @@ import math
 from collections import deque
 from collections.abc import Mapping
 
-from schemas.domain import Action, DistanceThresholds, Domain
-from schemas.enums import DistanceClass, EntityKind
+from schemas.domain import Action, Domain
+from schemas.enums import EntityKind
 from schemas.perception import EntityFrame
 
 Point = tuple[float, float, float]
@@ -34,16 +34,6 @@ PART = {"body": "body", "hand": "right_hand", "approach_leave": "right_hand"}
 
 def observation_kinds(action: Action) -> tuple[str, ...]:
     return KINDS[action.observation]
-
-
-def distance_class(d: float, th: DistanceThresholds) -> DistanceClass:
-    if d <= th.close:
-        return DistanceClass.CLOSE
-    if d <= th.medium:
-        return DistanceClass.MEDIUM
-    if d <= th.far:
-        return DistanceClass.FAR
-    return DistanceClass.OUT_OF_RANGE
 
 
 class PoseTracker:
@@ -99,7 +89,7 @@ class PoseTracker:
             return {}
         th = self.domain.body_distance if observation == "body" else self.domain.hand_distance
         dist_kind, toward_kind = KINDS[observation]
-        return {dist_kind: distance_class(d, th).value, toward_kind: self._track(part_id, target, d)}
+        return {dist_kind: th.classify(d).value, toward_kind: self._track(part_id, target, d)}
 
     def raw_distance(self, human: str, observation: str, target: str | None) -> float | None:
         if target is None:

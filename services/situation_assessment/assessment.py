@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from schemas.domain import Domain, DistanceThresholds
+from schemas.domain import Domain
 from schemas.enums import DistanceClass, EntityKind, Observability
 from schemas.facts import Fact, FactFrame, Value
 from schemas.perception import EntityFrame, EntityState
@@ -90,16 +90,6 @@ def _pos(e: EntityState) -> Vec:
 def _quat(e: EntityState) -> tuple[float, float, float, float]:
     q = e.pose.orientation
     return (q.x, q.y, q.z, q.w)
-
-
-def distance_class(d: float, th: DistanceThresholds) -> DistanceClass:
-    if d <= th.close:
-        return DistanceClass.CLOSE
-    if d <= th.medium:
-        return DistanceClass.MEDIUM
-    if d <= th.far:
-        return DistanceClass.FAR
-    return DistanceClass.OUT_OF_RANGE
 
 
 class SituationAssessment(PerspectiveTaking):
@@ -462,7 +452,7 @@ class SituationAssessment(PerspectiveTaking):
             for lid, loc in self.locations.items():
                 d = math.hypot(loc.position[0] - a.body[0], loc.position[1] - a.body[1])
                 same = not self.rooms or self._room_of_location(lid) in (None, a.room)
-                cls = distance_class(d, body_th) if a.present and same else DistanceClass.OUT_OF_RANGE
+                cls = body_th.classify(d) if a.present and same else DistanceClass.OUT_OF_RANGE
                 raw[(aid, f"distance:{lid}")] = cls.value
 
     def _area_facts(self, agents: dict[str, AgentState], raw: dict[tuple[str, str], Value]) -> None:
