@@ -209,22 +209,21 @@ def list_scenarios() -> list[str]:
     return sorted(p.stem for p in SCENARIOS_DIR.glob("*.yaml"))
 
 
-def load_world(name_or_path: str | Path, relative_to: Path | None = None) -> tuple[World, Path]:
+def _load_file(model, name_or_path: str | Path, folder: Path, relative_to: Path | None, kind: str):
     try:
-        path = _resolve(str(name_or_path), WORLDS_DIR, relative_to or WORLDS_DIR, "world")
+        path = _resolve(str(name_or_path), folder, relative_to or folder, kind)
     except FileNotFoundError as exc:
         raise ScenarioError(str(exc)) from None
     data, lines = _read_yaml(path)
-    return _validate(World, data, path, lines), path
+    return _validate(model, data, path, lines), path
+
+
+def load_world(name_or_path: str | Path, relative_to: Path | None = None) -> tuple[World, Path]:
+    return _load_file(World, name_or_path, WORLDS_DIR, relative_to, "world")
 
 
 def load_domain(name_or_path: str | Path, relative_to: Path | None = None) -> tuple[Domain, Path]:
-    try:
-        path = _resolve(str(name_or_path), DOMAINS_DIR, relative_to or DOMAINS_DIR, "domain")
-    except FileNotFoundError as exc:
-        raise ScenarioError(str(exc)) from None
-    data, lines = _read_yaml(path)
-    return _validate(Domain, data, path, lines), path
+    return _load_file(Domain, name_or_path, DOMAINS_DIR, relative_to, "domain")
 
 
 def load_scenario(name_or_path: str | Path) -> LoadedScenario:
