@@ -162,6 +162,18 @@ class Recording:
     def start_metadata(self) -> dict[str, str]:
         from .writer import METADATA_START
 
+        if METADATA_START not in self.metadata and not self._read:
+            # The recorder writes it before the first message: read just far enough to meet it
+            # (a selection needs the namespace before the messages are read).
+            it = self.messages()
+            for _ in it:
+                if METADATA_START in self.metadata:
+                    break
+            found = dict(self.metadata.get(METADATA_START, {}))
+            it.close()
+            self._reset()
+            self._read = False
+            self.metadata[METADATA_START] = found
         return self.metadata.get(METADATA_START, {})
 
     # -- reading --------------------------------------------------------------------------------

@@ -51,3 +51,21 @@ def test_unusable_inputs_are_named(tmp_path):
     assert res.returncode == 2 and "'no_such_label' is neither a time" in res.stderr
     res = hri("replay", str(tmp_path / "r.mcap"), "--speed", "0")
     assert res.returncode == 2 and "--fast" in res.stderr
+
+
+def test_relative_key_patterns_use_the_recordings_own_namespace(tmp_path):
+    # A scenario run records under its own namespace (e.g. run123x0): patterns are relative to it,
+    # which the reader must know before it reads any message.
+    from hri.recording import Recording, RecordingWriter
+    from schemas.perception import Clock
+
+    path = tmp_path / "ns.mcap"
+    with RecordingWriter(path, namespace="lab/run7", metadata={"scenario": "unit"}) as w:
+        for t in range(5):
+            payload = Clock(tick=t, time=t * 0.5, dt=0.5, scenario="unit").model_dump_json().encode()
+            w.write("lab/run7/clock", payload, int(t * 5e8))
+            w.write("lab/run7/speech", b'{"text": "hi"}', int(t * 5e8))
+    assert Recording(path).start_metadata["namespace"] == "lab/run7"
+    res = hri("log", "export", str(path), "--key", "clock")
+    assert res.returncode == 0 and "exported 5 messages" in res.stderr, res.stderr
+    assert {json.loads(line)["key"] for line in res.stdout.splitlines()} == {"lab/run7/clock"}
