@@ -85,6 +85,11 @@ class Action(Strict):
         default="hand",
         description="Geometric signature used for detection (4.2.3-4.2.4): body distance, hand distance, or hand approach-and-leave.",
     )
+    sigma: float | None = Field(
+        default=None, gt=0,
+        description="Hand-to-target distance (m) under which this action's geometry agrees, instead of the domain's "
+                    "recognition.sigma: a hand taking a cookie goes into the box, one closing it stops at the lid.",
+    )
 
     @field_validator("target")
     @classmethod

@@ -217,7 +217,12 @@ class HumanRecognizer:
             return False
         if action.observation == "body":
             return d <= max(self.settings.sigma_body, self._radius(g.target))
-        return d <= self.settings.sigma + self.settings.leave_margin
+        return d <= self._sigma(g) + self.settings.leave_margin
+
+    def _sigma(self, g: GroundedAction) -> float:
+        """How close the hand must come to the target for the action's geometry to agree."""
+        own = self.domain.actions[g.name].sigma
+        return own if own is not None else self.settings.sigma
 
     def _detect(self, by_id: dict[str, GroundedAction], best: str | None, selected: bool,
                 probs: Mapping[str, float], now: float) -> DetectedAction | None:
@@ -237,7 +242,7 @@ class HumanRecognizer:
                 del self.armed[aid]
                 continue
             d = self.tracker.contact_distance(self.human, "approach_leave", g.target)
-            if d is not None and d > s.sigma + s.leave_margin:
+            if d is not None and d > self._sigma(g) + s.leave_margin:
                 del self.armed[aid]
                 return self._performed(g, started, now, probs.get(aid, 0.0))
         if best is not None and selected:
@@ -258,7 +263,7 @@ class HumanRecognizer:
             if action.observation == "body":
                 if d <= max(s.sigma_body, self._radius(g.target)):
                     return self._performed(g, now, now, probs[aid])
-            elif d <= s.sigma and not receding:
+            elif d <= self._sigma(g) and not receding:
                 if action.observation == "approach_leave":
                     self.armed.setdefault(g.id, (g, now))
                 else:
@@ -283,7 +288,7 @@ class HumanRecognizer:
             if obs == "body" or aid in self.blocked:
                 continue
             d = self.tracker.contact_distance(self.human, obs, g.target)
-            if d is not None and d <= s.sigma and not self.tracker.receding(self.human, obs, g.target):
+            if d is not None and d <= self._sigma(g) and not self.tracker.receding(self.human, obs, g.target):
                 cands[aid] = probs.get(aid, 0.0)
         total = sum(cands.values())
         if total <= 0:

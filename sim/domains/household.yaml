@@ -25,19 +25,21 @@ types:
   sofa: furniture
   chair: furniture
   object: entity
-  container: object
+  container: object    # boxes and baskets stay where they are: opened, filled, looked into
   basket: container
   box: container
   cookie_box: box
-  vessel: object
+  item: object         # what a hand carries: taken, placed, put in, given (5.2.2.3: Bob can
+                       # "Take Mug, Take Water Bottle, Open Cookie Box", not take the box)
+  vessel: item
   cup: vessel          # what one drinks from (4.4.3: drink_glass); a bottle fills a cup
   glass: cup
   bottle: vessel
   mug: cup
-  ball: object
-  book: object
-  keys: object
-  food: object
+  ball: item
+  book: item
+  keys: item
+  food: item
   cookies: food
 
 attributes:
@@ -112,7 +114,7 @@ actions:
     postconditions:
       - [$agent, isAt, $location]
   take:
-    parameters: {agent: agent, object: object, location: location}
+    parameters: {agent: agent, object: item, location: location}
     target: $object
     observation: hand
     preconditions:
@@ -125,7 +127,7 @@ actions:
       - [$object, isIn, none]
       - [$agent, hasObject, $object]
   place:
-    parameters: {agent: agent, object: object, location: location}
+    parameters: {agent: agent, object: item, location: location}
     target: $location
     observation: hand
     preconditions:
@@ -135,7 +137,7 @@ actions:
       - [$object, isAt, $location]
       - [$agent, hasObject, none]
   put_in:
-    parameters: {agent: agent, object: object, container: container, location: location}
+    parameters: {agent: agent, object: item, container: container, location: location}
     target: $container
     observation: hand
     preconditions:
@@ -196,6 +198,7 @@ actions:
     parameters: {agent: human, box: cookie_box, location: location}
     target: $box
     observation: hand
+    sigma: 0.05     # the hand goes into the box; one opening or closing it stops at the lid
     preconditions:
       - [$agent, isAt, $location]
       - [$box, isAt, $location]
@@ -208,6 +211,7 @@ actions:
     parameters: {agent: agent, box: cookie_box, supply: food, location: location}
     target: $box
     observation: hand
+    sigma: 0.05     # the hand goes into the box; one opening or closing it stops at the lid
     preconditions:
       - [$agent, hasObject, $supply]
       - [$agent, isAt, $location]
@@ -224,7 +228,7 @@ actions:
     postconditions:
       - [$agent, isReading, $book]
   give:
-    parameters: {agent: agent, object: object, receiver: agent, location: location}
+    parameters: {agent: agent, object: item, receiver: agent, location: location}
     target: $receiver
     observation: hand
     preconditions:
@@ -338,7 +342,7 @@ recognition:
 
 methods:
   - task: bring
-    parameters: {agent: agent, object: object, location: location}
+    parameters: {agent: agent, object: item, location: location}
     preconditions:
       - [$object, isAt, $from]
     subtasks:
@@ -350,7 +354,7 @@ methods:
 goals:
   bring:
     task: bring
-    parameters: {object: object, location: location}
+    parameters: {object: item, location: location}
     description: Bring an object to a location.
 
 body_distance: {close: 1.0, medium: 2.5, far: 5.0}

@@ -12,7 +12,7 @@
 name: cookie
 description: The cookie scenario of the user study (5.1.2), with its divergent-belief event.
 domain: household
-world: household
+world: household_cookie
 seed: 11
 rate_hz: 20
 duration: 150
@@ -44,6 +44,7 @@ timeline:
   - {do: set_context, context: {hot_day: false, break_time: false, time_to_leave: false}}
   - {agent: max, do: walk_to, target: sofa}
   - {agent: bob, do: walk_to, target: sofa}
+  - {agent: bob, do: look_at, target: max, duration: 20.0}   # chatting, Bob watches Max go to the table
   - {do: label, label: event}
   - {agent: max, do: walk_to, target: table}
   - {agent: max, do: open, target: cookie_box}
@@ -52,6 +53,7 @@ timeline:
   - {agent: max, do: retract}
   - {agent: max, do: close, target: cookie_box}
   - {agent: max, do: leave}
+  - {do: label, label: max_left}
   - {agent: bob, do: walk_to, target: kitchen, at: 70.0}
   - {agent: bob, do: take, object: cookies}
   - {agent: bob, do: walk_to, target: table}
@@ -90,9 +92,12 @@ expect:
     after: event
     action_detected: {agent: max, action: eat_cookie, target: cookie_box}
   - name: "event: Bob's filling the box is detected"
-    within: 60.0
+    within: 85.0    # Bob starts at 70 s
     after: event
     action_detected: {agent: bob, action: fill_box, target: cookie_box}
+  - name: "event: Bob saw Max eat the last cookie"
+    at: max_left
+    belief: {agent: bob, fact: [cookie_box, capacity, 0]}
   - name: "after the event the robot knows the box is full (table 5.2)"
     at: event_done
     belief: {agent: robot, fact: [cookie_box, capacity, 1]}

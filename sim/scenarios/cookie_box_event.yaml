@@ -9,7 +9,7 @@
 name: cookie_box_event
 description: Max eats the last cookie and leaves; Bob refills the cookie box (5.1.2, table 5.2).
 domain: household
-world: household
+world: household_cookie
 seed: 5
 rate_hz: 20
 duration: 75

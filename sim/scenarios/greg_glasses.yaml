@@ -42,7 +42,7 @@ world:
       surface: true
   objects:
     - id: glasses
-      type: object
+      type: item
       shape: {kind: box, size: [0.14, 0.05, 0.04]}
       at: {on: dining_table, offset: [-0.2, 0.0]}
     - id: box

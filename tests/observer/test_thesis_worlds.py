@@ -26,7 +26,7 @@ def _scene(name):
 
 @pytest.fixture(scope="module")
 def household():
-    return _scene("cookie_box_event")
+    return _scene("keys")  # the household world of 5.1.3 (the cookie scenario has its own, 5.1.2)
 
 
 def test_keys_scenario_box_hides_book_and_keys_from_someone_approaching(household):

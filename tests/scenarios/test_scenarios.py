@@ -20,14 +20,6 @@ pytestmark = [pytest.mark.slow, pytest.mark.integration]
 
 KNOWN_FAILING: dict[str, dict[str, str]] = {
     # scenario -> {expectation name: why it fails today}; see the issue notes and docs/intentions.md.
-    "cookie": {
-        "event: Max's eating the last cookie is detected":
-            "eat_cookie peaks at 0.23-0.38 (< delta1 0.5) against take(cookie_box), same hand geometry",
-        "event: Bob's filling the box is detected":
-            "fill_box never leads: nobody saw the box emptied, so filling it is pointless to the MDPs",
-        "and Max believes it empty (table 5.2)": "follows from the undetected eat_cookie",
-        "divergent belief, no cookies: the system infers DrinkWater (5.3)": "follows from the undetected eat_cookie",
-    },
 }
 
 
