@@ -159,6 +159,11 @@ class RecognitionSettings(Strict):
     sigma: float = Field(default=0.2, gt=0, description="Hand-to-target distance (m) under which a hand action is performed.")
     sigma_body: float = Field(default=0.9, gt=0, description="Body-to-target distance (m) under which a move is performed.")
     leave_margin: float = Field(default=0.1, ge=0, description="Approach-and-leave: the hand has left once beyond sigma + this.")
+    settle_window: float = Field(
+        default=0.2, gt=0, description="Seconds a hand must stay within toward_epsilon of its distance to a target to have "
+                                       "stopped there (detection of an action the intentions do not favour).")
+    reach_extension: float = Field(
+        default=0.1, ge=0, description="Metres beyond its rest extension a hand must be from the body to be reaching out.")
     discount: float = Field(default=0.8, gt=0, lt=1, description="Discount factor of the human MDPs (4.2.2).")
     reward: float = Field(default=1000.0, gt=0, description="Reward of reaching an intention's goal (4.4.3).")
     horizon: int = Field(default=6, ge=0, description="Policy steps simulated to find a future divergent fact (4.3.1).")

@@ -50,6 +50,7 @@ class PoseTracker:
         self.poses: dict[str, Point] = {}
         self.time = 0.0
         self.history: dict[tuple[str, str], deque[tuple[float, float]]] = {}
+        self.rest: dict[str, float] = {}
 
     def update(self, frame: EntityFrame, stamp: float) -> None:
         self.time = stamp
@@ -58,6 +59,33 @@ class PoseTracker:
             self.poses[e.id] = (p.x, p.y, p.z)
             if e.kind in (EntityKind.FURNITURE, EntityKind.LOCATION, EntityKind.AREA):
                 self.flat.add(e.id)
+        for human in {e.id.split(".", 1)[0] for e in frame.entities if e.id.endswith(".right_hand")}:
+            ext = self.extension(human)
+            if ext is not None and ext < self.rest.get(human, math.inf):
+                self.rest[human] = ext
+
+    def extension(self, human: str) -> float | None:
+        """Horizontal distance from the human's body to his right hand (how far the arm reaches out)."""
+        hand, body = self.poses.get(f"{human}.right_hand"), self.poses.get(f"{human}.body")
+        if hand is None or body is None:
+            return None
+        return math.hypot(hand[0] - body[0], hand[1] - body[1])
+
+    def extended(self, human: str) -> bool:
+        """The arm reaches out: the hand is ``reach_extension`` farther from the body than at rest
+        (the smallest extension seen for this human)."""
+        ext = self.extension(human)
+        return ext is not None and human in self.rest and ext > self.rest[human] + self.domain.recognition.reach_extension
+
+    def settled(self, human: str, observation: str, target: str | None) -> bool:
+        """The hand has stayed at the target: its contact distance changed by at most
+        ``toward_epsilon`` over the last ``settle_window`` seconds (a hand passing by keeps moving)."""
+        h = self.history.get((f"contact:{human}.{PART[observation]}", target or ""))
+        span = self.domain.recognition.settle_window
+        if not h or h[0][0] > self.time - span + 1e-9:
+            return False
+        now = h[-1][1]
+        return all(abs(d - now) <= self.eps for t, d in h if t >= self.time - span - 1e-9)
 
     def position(self, entity: str) -> Point | None:
         return self.poses.get(entity) or self.static.get(entity)

@@ -249,8 +249,7 @@ class HumanRecognizer:
             self.selected_at[best] = now
         recent = [best] if best is not None and best not in self.blocked and \
             now - self.selected_at.get(best, -math.inf) <= SELECTION_MEMORY else []
-        if not recent:
-            recent = self._at_hand(by_id, probs, best)
+        recent += [aid for aid in self._at_hand(by_id, probs, best) if aid not in recent]
         for aid in recent:
             g = by_id[aid]
             action = self.domain.actions[g.name]
@@ -278,8 +277,11 @@ class HumanRecognizer:
         posterior over *all* actions rarely passes delta_1 / delta_2 while the hand is within
         sigma. Conditioning the action posterior on what the geometry shows (the hand is within
         sigma of the target, not receding) and applying the same thresholds selects among the
-        actions that can be the one being performed. The action must still be the IG's most likely
-        one: a hand passing near an object on its way to another does not take it.
+        actions that can be the one being performed. The action must be the IG's most likely one
+        (a hand passing near an object on its way to another does not take it), unless the arm
+        reached out and the hand stopped at the target (:meth:`PoseTracker.extended`,
+        :meth:`PoseTracker.settled`): closing the cookie box helps no intention, so its prior is
+        small next to taking the bottle beside it, but a hand that stops at the lid closes it.
         """
         s = self.settings
         cands: dict[str, float] = {}
@@ -290,15 +292,38 @@ class HumanRecognizer:
             d = self.tracker.contact_distance(self.human, obs, g.target)
             if d is not None and d <= self._sigma(g) and not self.tracker.receding(self.human, obs, g.target):
                 cands[aid] = probs.get(aid, 0.0)
+        if best not in cands:
+            # The IG prefers an action elsewhere (the intentions' prior on a neighbouring object),
+            # yet the arm reached out and the hand stopped at this object, nearer to it than to
+            # the preferred action's target (or at that very target, with the hand where another
+            # of its actions is done: at the lid, not in the box): what the hand does decides.
+            # Surfaces do not count (a hand anywhere above the table is within sigma of its top).
+            if not self.tracker.extended(self.human):
+                return []
+            far = self._hand_distance(by_id[best]) if best in by_id else None
+            kept = {}
+            for aid, p in cands.items():
+                g = by_id[aid]
+                obs = self.domain.actions[g.name].observation
+                d = self.tracker.contact_distance(self.human, obs, g.target)
+                if g.target in self.tracker.tops or not self.tracker.settled(self.human, obs, g.target):
+                    continue
+                if far is not None and d is not None and d >= far and by_id[best].target != g.target:
+                    continue
+                kept[aid] = p
+            cands = kept
         total = sum(cands.values())
         if total <= 0:
-            return []
-        if best not in cands:
             return []
         best, ok = select({k: v / total for k, v in cands.items()},
                           s.action_delta1 if s.action_delta1 is not None else s.delta1,
                           s.action_delta2 if s.action_delta2 is not None else s.delta2)
         return [best] if ok and best is not None else []
+
+    def _hand_distance(self, g: GroundedAction) -> float | None:
+        """Contact distance of the hand to a hand action's target (None for body actions)."""
+        obs = self.domain.actions[g.name].observation
+        return None if obs == "body" else self.tracker.contact_distance(self.human, obs, g.target)
 
     def _radius(self, target: str | None) -> float:
         return self.location_radius.get(target or "", 0.0)

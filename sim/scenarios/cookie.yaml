@@ -95,6 +95,17 @@ expect:
     within: 85.0    # Bob starts at 70 s
     after: event
     action_detected: {agent: bob, action: fill_box, target: cookie_box}
+  - name: "event: Max closing the box is detected (it helps no intention: the hand stops at the lid)"
+    within: 40.0
+    after: event
+    action_detected: {agent: max, action: close, target: cookie_box}
+  - name: "event: Bob closing the full box is detected"
+    within: 90.0
+    after: event
+    action_detected: {agent: bob, action: close, target: cookie_box}
+  - name: "Bob never eats a cookie: closing the full box is not read as eating from it"
+    at: end
+    action_detected: {agent: bob, action: eat_cookie, not: true}
   - name: "event: Bob saw Max eat the last cookie"
     at: max_left
     belief: {agent: bob, fact: [cookie_box, capacity, 0]}

@@ -1,4 +1,4 @@
-"""Greg's scene of thesis 4.4 as a stream of poses and belief models, for the pure cores.
+"""Greg's scene of thesis 4.4 (or another world's) as a stream of poses and belief models, for the pure cores.
 
 Like the thesis's own runs (4.4.4, 5.2.2.1) the humans' body and hand coordinates are streamed
 along trajectories; a stand-in for belief management applies the postconditions of the actions
@@ -36,13 +36,13 @@ def domain():
     return load_domain("household")[0]
 
 
-def world():
-    return load_world("greg")[0]
+def world(name="greg"):
+    return load_world(name)[0]
 
 
-def entities(dom=None, humans=("greg",)):
+def entities(dom=None, humans=("greg",), world_name="greg"):
     dom = dom or domain()
-    w = world()
+    w = world(world_name)
     t = EntityTable()
     for loc in w.locations:
         t.add(dom, loc.id, "location")
@@ -62,38 +62,41 @@ class GregRun:
     """Streams Greg's body, hand and the objects; drives one recognizer; applies detections."""
 
     def __init__(self, *, belief_source="human", contexts=None, dom=None, use_intentions=True,
-                 intentions=("drink_water", "reorder_table")):
+                 intentions=("drink_water", "reorder_table"), world_name="greg", human="greg",
+                 beliefs=None, objects=None, body=(-2.0, 1.6)):
         self.dom = dom or domain()
-        w = world()
+        self.human = human
+        w = world(world_name)
         pos, flat = static_positions(w)
         self.tracker = PoseTracker(self.dom, pos, flat, furniture_tops(w))
-        self.rec = HumanRecognizer(self.dom, entities(self.dom), "greg", self.tracker, MDPCache(),
+        self.rec = HumanRecognizer(self.dom, entities(self.dom, (human,), world_name), human, self.tracker, MDPCache(),
                                    belief_source=belief_source, use_intentions=use_intentions,
                                    location_radius={loc.id: loc.radius for loc in w.locations},
                                    intentions=list(intentions) if intentions is not None else None)
-        self.beliefs = {"greg": dict(HUMAN_BELIEF), "robot": dict(ROBOT_BELIEF)}
+        self.beliefs = {k: dict(v) for k, v in (beliefs or {"greg": HUMAN_BELIEF, "robot": ROBOT_BELIEF}).items()}
         self.contexts = dict(contexts or {})
         self.t = 0.0
         self.tick = 0
-        self.body = (-2.0, 1.6)
-        self.hand = (-1.8, 1.6, 1.0)
-        self.objects = {"glass": GLASS, "bottle": BOTTLE}
+        self.body = body
+        self.hand = (body[0] + 0.2, body[1], 1.0)
+        self.objects = dict(objects or {"glass": GLASS, "bottle": BOTTLE})
         self.holding = None
         self.results = []
         self.detected = []
         self.warnings = []
 
     def frame(self) -> EntityFrame:
+        h = self.human
         ents = [
-            EntityState(id="greg", kind=EntityKind.HUMAN, pose=Pose(position=Vec3(x=self.body[0], y=self.body[1]))),
-            EntityState(id="greg.body", kind=EntityKind.BODY_PART, parent="greg", part="body",
+            EntityState(id=h, kind=EntityKind.HUMAN, pose=Pose(position=Vec3(x=self.body[0], y=self.body[1]))),
+            EntityState(id=f"{h}.body", kind=EntityKind.BODY_PART, parent=h, part="body",
                         pose=Pose(position=Vec3(x=self.body[0], y=self.body[1], z=1.0))),
-            EntityState(id="greg.right_hand", kind=EntityKind.BODY_PART, parent="greg", part="right_hand",
+            EntityState(id=f"{h}.right_hand", kind=EntityKind.BODY_PART, parent=h, part="right_hand",
                         pose=Pose(position=Vec3(x=self.hand[0], y=self.hand[1], z=self.hand[2]))),
         ]
         for oid, (x, y, z) in self.objects.items():
             ents.append(EntityState(id=oid, kind=EntityKind.OBJECT, pose=Pose(position=Vec3(x=x, y=y, z=z)),
-                                    held_by="greg" if self.holding == oid else None))
+                                    held_by=h if self.holding == oid else None))
         return EntityFrame(tick=self.tick, entities=ents)
 
     def step(self):
