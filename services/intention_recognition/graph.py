@@ -4,29 +4,36 @@ Layers (4.2): context nodes -> intention nodes -> action node -> observation nod
 
 **One intention and one action at a time (4.2).** The thesis's simplification is part of the model:
 
-* Intentions are boolean nodes, each with its contexts as parents (table 4.2 or formula 5.1), plus
-  an exclusive-or node ``one_intention`` whose parents are every intention node and which is
-  observed ``true``: it has ``P(true | exactly I_i true) = 1`` and 0 for every other combination.
-  The posterior of ``I_i`` is then proportional to ``p_i * prod_{j != i} (1 - p_j)`` times the
-  likelihood of the observations, i.e. to the *odds* ``p_i / (1 - p_i)``: with table 4.2, HotDay =
-  true and AlreadyDrank = false this gives DrinkWater 0.36 / (0.36 + 0.16) = 0.69 (the thesis's
-  0.69 in 4.4.4, test 2), where a single categorical intention weighted by ``p_i`` would give 0.6.
-  An intention whose MDP finds no way to its goal in the belief state gets ``P(true | only I_i) =
-  0`` in the exclusive-or node, so its posterior is exactly zero (the behaviour discussed in 5.3).
-  If no intention is achievable every intention gets 0 and the actions are inferred from the
-  observations alone, as with no intentions (4.2.5).
-* Actions are one categorical node ``action`` whose states are the grounded actions applicable in
-  the belief model; ``P(action = a | only I_i true) = Q_i(s, a) / sum_b Q_i(s, b)`` (formula 4.1),
-  uniform for the combinations the exclusive-or node rules out. Sums over actions are 1 by
-  construction, so the per-action "true" probabilities the thesis shows are the categorical
-  posterior.
+* Intentions are boolean nodes ``int:NAME``, each with its contexts as parents (table 4.2 or
+  formula 5.1). Which of them is true is counted by a chain of categorical nodes ``which:1`` ...
+  ``which:N-1``, ``intention`` (states: none yet, one of the first k intentions, several), each
+  with parents the previous one and the next intention (deterministic tables). A node
+  ``one_intention``, child of ``intention`` and observed ``true``, has ``P(true | exactly I_i) = 1``
+  (0 for none, several, or an intention whose MDP finds no way to its goal). This is exactly an
+  exclusive-or node over every intention, with tables of size O(N^2) per link instead of one table
+  of 2^N columns, so 20 intentions are as easy as 2.
+* *Effect on the numbers:* the posterior of ``I_i`` is proportional to
+  ``p_i * prod_{j != i} (1 - p_j)`` times the likelihood of the observations, i.e. to the *odds*
+  ``p_i / (1 - p_i)``: with table 4.2, HotDay = true and AlreadyDrank = false this gives
+  DrinkWater 0.36 / (0.36 + 0.16) = 0.69 (the thesis's 0.69 in 4.4.4, test 2), where a single
+  categorical intention weighted by ``p_i`` would give 0.6. An unachievable intention has posterior
+  exactly zero (the behaviour discussed in 5.3). If no intention is achievable every intention
+  gets 0 and the actions are inferred from the observations alone, as with no intentions (4.2.5).
+* Actions are one categorical node ``action``, child of ``intention``, whose states are the grounded
+  actions applicable in the belief model; ``P(action = a | intention = I_i) =
+  Q_i(s, a) / sum_b Q_i(s, b)`` (formula 4.1), uniform for none / several (ruled out by
+  ``one_intention``). Sums over actions are 1 by construction, so the per-action "true"
+  probabilities the thesis shows are the categorical posterior.
 * Each action has its own observation nodes (4.2.3), children of ``action``: a node uses the
   "action = 1" row of its table (4.3 or 4.4) when ``action`` is that action, the "action = 0" row
   otherwise.
 
 With no intentions (4.2.5) the action node has a uniform prior and only observations count.
-Inference is exact (pgmpy ``VariableElimination``); :meth:`IntentionGraph.enumerate` computes the
-same posterior by enumeration, which the tests check against pgmpy and the service uses per tick.
+
+Inference is exact. :meth:`IntentionGraph.query` (per tick) is variable elimination in the
+layers' order over the CPDs read from the pgmpy model; :meth:`IntentionGraph.query_pgmpy` is
+pgmpy's ``VariableElimination`` and :meth:`IntentionGraph.enumerate` sums the joint by brute force.
+The tests check the three agree on random graphs; ``hri bench intentions`` times them.
 """
 
 from __future__ import annotations
@@ -43,6 +50,8 @@ from schemas.enums import DistanceClass
 
 DISTANCE_STATES = tuple(d.value for d in DistanceClass)
 BOOL_STATES = ("false", "true")
+NONE, MANY = "(none)", "(several)"
+"""States of the intention chain besides the intentions' names: no intention true, more than one."""
 
 
 class GraphError(ValueError):
@@ -187,6 +196,7 @@ class IntentionGraph:
         self.tables = {"toward": np.asarray(toward_table, dtype=float), "distance": np.asarray(distance_table, dtype=float)}
         self._model = None
         self._engine = None
+        self._compiled: _Compiled | None = None
 
     # -- pgmpy --------------------------------------------------------------------------------
     def model(self):
@@ -199,6 +209,16 @@ class IntentionGraph:
 
     def _table_for(self, kind: str) -> np.ndarray:
         return self.tables["distance" if kind.endswith("distance") else "toward"]
+
+    @property
+    def which_nodes(self) -> list[str]:
+        """The chain counting the true intentions; the last one is the intention (see the module doc)."""
+        n = len(self.intentions)
+        return [f"which:{k + 1}" for k in range(n - 1)] + (["intention"] if n else [])
+
+    def _which_states(self, k: int) -> list[str]:
+        """States of the k-th chain node (0-based): no intention yet, which one of the first k+1, several."""
+        return [NONE, *(i.name for i in self.intentions[:k + 1]), MANY]
 
     def _build(self):
         with warnings.catch_warnings():
@@ -220,25 +240,42 @@ class IntentionGraph:
             cpds.append(TabularCPD(node, 2, values, evidence=parents or None,
                                    evidence_card=[len(self.contexts[p].states) for p in i.parents] or None,
                                    state_names=sn))
-        configs = list(itertools.product((0, 1), repeat=len(inames)))
-        if inames:
-            edges += [(n, "one_intention") for n in inames]
-            ok = [1.0 if sum(c) == 1 and self.achievable[self.intentions[c.index(1)].name] else 0.0 for c in configs]
-            cpds.append(TabularCPD("one_intention", 2, [[1 - x for x in ok], ok], evidence=inames,
-                                   evidence_card=[2] * len(inames),
-                                   state_names={"one_intention": list(BOOL_STATES), **{n: list(BOOL_STATES) for n in inames}}))
-            edges += [(n, "action") for n in inames]
+        which = self.which_nodes
+        for k, (node, inode) in enumerate(zip(which, inames)):
+            states = self._which_states(k)
+            name = self.intentions[k].name
+            if k == 0:
+                # which:1 is the first intention if it is true, else none
+                values = [[1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]
+                cpds.append(TabularCPD(node, 3, values, evidence=[inode], evidence_card=[2],
+                                       state_names={node: states, inode: list(BOOL_STATES)}))
+                edges.append((inode, node))
+                continue
+            prev, prev_states = which[k - 1], self._which_states(k - 1)
+            cols = []
+            for ps in prev_states:          # parent order: previous chain node, then I_k (last fastest)
+                for truth in BOOL_STATES:
+                    nxt = ps if truth == "false" else (name if ps == NONE else MANY)
+                    cols.append([1.0 if s == nxt else 0.0 for s in states])
+            cpds.append(TabularCPD(node, len(states), np.array(cols).T.tolist(), evidence=[prev, inode],
+                                   evidence_card=[len(prev_states), 2],
+                                   state_names={node: states, prev: prev_states, inode: list(BOOL_STATES)}))
+            edges += [(prev, node), (inode, node)]
         n_act = len(self.actions)
-        columns = []
-        for c in configs if inames else [()]:
-            if inames and sum(c) == 1:
-                columns.append(self.p_action[self.intentions[c.index(1)].name])
-            else:
-                columns.append(np.full(n_act, 1.0 / n_act))
-        values = np.stack(columns, axis=1)
-        cpds.append(TabularCPD("action", n_act, values.tolist(), evidence=inames or None,
-                               evidence_card=[2] * len(inames) or None,
-                               state_names={"action": list(self.action_ids), **{n: list(BOOL_STATES) for n in inames}}))
+        if inames:
+            last = self._which_states(len(inames) - 1)
+            ok = [1.0 if s in self.achievable and self.achievable[s] else 0.0 for s in last]
+            cpds.append(TabularCPD("one_intention", 2, [[1 - x for x in ok], ok], evidence=["intention"],
+                                   evidence_card=[len(last)],
+                                   state_names={"one_intention": list(BOOL_STATES), "intention": last}))
+            edges += [("intention", "one_intention"), ("intention", "action")]
+            columns = [self.p_action[s] if s in self.p_action else np.full(n_act, 1.0 / n_act) for s in last]
+            cpds.append(TabularCPD("action", n_act, np.stack(columns, axis=1).tolist(), evidence=["intention"],
+                                   evidence_card=[len(last)],
+                                   state_names={"action": list(self.action_ids), "intention": last}))
+        else:
+            cpds.append(TabularCPD("action", n_act, [[1.0 / n_act] for _ in range(n_act)],
+                                   state_names={"action": list(self.action_ids)}))
         for a in self.actions:
             for kind in a.observations:
                 node = obs_node(a.id, kind)
@@ -249,11 +286,8 @@ class IntentionGraph:
                                        evidence=["action"], evidence_card=[n_act],
                                        state_names={node: list(obs_states(kind)), "action": list(self.action_ids)}))
         model = DiscreteBayesianNetwork(edges)
-        for c in self.contexts.values():
-            model.add_node(f"ctx:{c.name}")
-        for n in inames:
+        for n in [f"ctx:{c}" for c in self.contexts] + inames + which + ["action"]:
             model.add_node(n)
-        model.add_node("action")
         model.add_cpds(*cpds)
         model.check_model()
         return model
@@ -279,9 +313,25 @@ class IntentionGraph:
         return ev
 
     def query(self, contexts: Mapping[str, object], observations: Mapping[tuple[str, str], object]) -> Posterior:
-        """Exact posteriors with pgmpy's variable elimination."""
+        """Exact posteriors, per tick: variable elimination on the network's own tables, compiled.
+
+        The elimination order is fixed by the layers (observations, action, intentions, contexts),
+        so each tick is a few numpy products over the CPDs read from the pgmpy model once per
+        graph; :meth:`query_pgmpy` runs pgmpy's generic ``VariableElimination`` on the same model
+        and gives the same numbers (the tests check it on random graphs).
+        """
         if self.fallback is not None:
             post = self.fallback.query(contexts, observations)
+            post.intentions = {i.name: 0.0 for i in self.intentions}
+            return post
+        if self._compiled is None:
+            self._compiled = _Compiled(self, self.model())
+        return self._compiled.query(self._evidence(contexts, observations))
+
+    def query_pgmpy(self, contexts: Mapping[str, object], observations: Mapping[tuple[str, str], object]) -> Posterior:
+        """Exact posteriors with pgmpy's variable elimination (engine kept per graph)."""
+        if self.fallback is not None:
+            post = self.fallback.query_pgmpy(contexts, observations)
             post.intentions = {i.name: 0.0 for i in self.intentions}
             return post
         with warnings.catch_warnings():
@@ -347,4 +397,81 @@ class IntentionGraph:
             raise GraphError("the evidence has zero probability under every intention")
         post.intentions = {i.name: float(w / z) for i, w in zip(self.intentions, w_int)}
         post.actions = {a: float(w / z) for a, w in zip(self.action_ids, w_act)}
+        return post
+
+
+class _Compiled:
+    """Variable elimination specialised to the IG's layers, over the CPDs of one pgmpy model.
+
+    Built once per graph: the context prior and, for every assignment of the contexts, the weight
+    of "exactly intention i" (``p_i * prod_{j != i} (1 - p_j)``, zero for an unachievable one, as
+    the chain and ``one_intention`` give it); ``P(action | intention)``; each observation node's
+    rows. Per query: the observation likelihood of every action, the context weights allowed by
+    the evidence, then ``P(I, a)`` and its two marginals.
+    """
+
+    def __init__(self, graph: IntentionGraph, model) -> None:
+        self.intention_names = [i.name for i in graph.intentions]
+        self.action_ids = list(graph.action_ids)
+        self.ctx = list(graph.contexts.values())
+        combos = list(itertools.product(*(c.states for c in self.ctx)))
+        self.combos = combos
+        self.columns = [np.array([combo[k] for combo in combos], dtype=object) for k in range(len(self.ctx))]
+        self.prior = np.array([np.prod([c.prior[c.states.index(s)] for c, s in zip(self.ctx, combo)]) if combo else 1.0
+                               for combo in combos])
+        n, a = len(graph.intentions), len(graph.action_ids)
+        if n:
+            p_true = np.empty((n, len(combos)))
+            for k, i in enumerate(graph.intentions):
+                cpd = model.get_cpds(f"int:{i.name}")
+                for col, combo in enumerate(combos):
+                    assign = {f"ctx:{c.name}": s for c, s in zip(self.ctx, combo) if c.name in i.parents}
+                    p_true[k, col] = cpd.get_value(**{f"int:{i.name}": "true", **assign})
+            ok = model.get_cpds("one_intention")
+            last = graph._which_states(n - 1)
+            achievable = np.array([ok.get_value(one_intention="true", intention=i.name) for i in graph.intentions])
+            others = np.array([np.prod(np.delete(1.0 - p_true, k, axis=0), axis=0) for k in range(n)])
+            self.weight = p_true * others * achievable[:, None]          # (intentions, context combos)
+            act = model.get_cpds("action")
+            self.p_action = np.array([[act.get_value(action=x, intention=i.name) for x in self.action_ids]
+                                      for i in graph.intentions])          # (intentions, actions)
+            assert len(last) == n + 2
+        else:
+            self.weight = np.zeros((0, len(combos)))
+            act = model.get_cpds("action")
+            self.p_action = np.array([[act.get_value(action=x) for x in self.action_ids]])
+        self.rows: dict[str, dict[str, np.ndarray]] = {}
+        for b in graph.actions:
+            for kind in b.observations:
+                node = obs_node(b.id, kind)
+                cpd = model.get_cpds(node)
+                self.rows[node] = {st: np.array([cpd.get_value(**{node: st, "action": x}) for x in self.action_ids])
+                                   for st in obs_states(kind)}
+        self.n_actions = a
+
+    def query(self, ev: Mapping[str, str]) -> Posterior:
+        lik = np.ones(self.n_actions)
+        for node, rows in self.rows.items():
+            if node in ev:
+                lik = lik * rows[ev[node]]
+        post = Posterior()
+        if not self.intention_names:
+            w = self.p_action[0] * lik
+            z = w.sum()
+            if z <= 0:
+                raise GraphError("the evidence has zero probability for every action")
+            post.actions = {x: float(v / z) for x, v in zip(self.action_ids, w)}
+            return post
+        mask = self.prior.copy()
+        for k, c in enumerate(self.ctx):
+            s = ev.get(f"ctx:{c.name}")
+            if s is not None:
+                mask = mask * (self.columns[k] == s)
+        p_int = self.weight @ mask                                  # P(exactly I_i, context evidence)
+        joint = p_int[:, None] * self.p_action * lik[None, :]       # P(I_i, a, evidence)
+        z = joint.sum()
+        if z <= 0:
+            raise GraphError("the evidence has zero probability under every intention")
+        post.intentions = {n: float(v / z) for n, v in zip(self.intention_names, joint.sum(axis=1))}
+        post.actions = {x: float(v / z) for x, v in zip(self.action_ids, joint.sum(axis=0))}
         return post

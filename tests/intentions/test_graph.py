@@ -8,7 +8,7 @@ import pytest
 
 from schemas.domain import Domain, LikertCounts
 from services.intention_recognition.graph import (
-    ActionNode, GraphError, IntentionGraph, contexts_of, intention_nodes, likert_probability)
+    ActionNode, GraphError, IntentionGraph, IntentionNode, contexts_of, intention_nodes, likert_probability)
 
 from _greg import domain
 
@@ -44,8 +44,44 @@ def test_cpts_are_the_thesis_tables():
     assert [dist.get_value(**{"obs:move(greg,table):body_distance": c, "action": "move(greg,kitchen)"})
             for c in ("close", "medium", "far", "out_of_range")] == pytest.approx([0.16, 0.2, 0.25, 0.39])
     act = m.get_cpds("action")
-    assert act.get_value(action="move(greg,table)", **{"int:drink_water": "true", "int:reorder_table": "false"}) == pytest.approx(0.6)
+    assert act.get_evidence() == ["intention"]
+    assert act.get_value(action="move(greg,table)", intention="drink_water") == pytest.approx(0.6)
     assert m.check_model()
+
+
+def test_the_chain_is_an_exclusive_or_over_twenty_intentions_with_small_tables():
+    """'which:k' counts the true intentions; 'one_intention' accepts exactly one achievable one."""
+    d = domain()
+    acts = [ActionNode(f"a{i}", ("hand_distance", "hand_toward")) for i in range(5)]
+    ints = [IntentionNode(f"i{k}", ("hot_day",), {("true",): 0.2 + 0.03 * k, ("false",): 0.5}) for k in range(20)]
+    dist = {f"i{k}": None if k == 3 else {a.id: (1 + (a.id == f"a{k % 5}")) / 6 for a in acts} for k in range(20)}
+    g = IntentionGraph(contexts_of(d), ints, acts, dist, toward_table=d.recognition.toward_table,
+                       distance_table=d.recognition.distance_table)
+    m = g.model()
+    assert max(c.values.size for c in m.get_cpds()) <= 2 * 22 * 22   # no table of 2^20 columns
+    chain = m.get_cpds("which:2")
+    assert chain.get_value(**{"which:2": "i1", "which:1": "(none)", "int:i1": "true"}) == 1.0
+    assert chain.get_value(**{"which:2": "(several)", "which:1": "i0", "int:i1": "true"}) == 1.0
+    obs = {(a.id, "hand_distance"): "medium" for a in acts} | {("a2", "hand_distance"): "close"}
+    post = g.query({"hot_day": True}, obs)
+    assert post.intentions["i3"] == 0.0                              # unachievable
+    # P(I_i) proportional to p_i * prod_{j != i}(1 - p_j) * sum_a P(a | I_i) P(obs | a)
+    p = [0.2 + 0.03 * k for k in range(20)]
+    lik = {a.id: 1.0 for a in acts}
+    for a in acts:
+        for b in acts:
+            lik[a.id] *= (0.39 if b.id == "a2" else 0.25) if a.id == b.id else (0.16 if b.id == "a2" else 0.2)
+    w = []
+    for k in range(20):
+        if k == 3:
+            w.append(0.0)
+            continue
+        others = 1.0
+        for j in range(20):
+            if j != k:
+                others *= 1 - p[j]
+        w.append(p[k] * others * sum(dist[f"i{k}"][a] * lik[a] for a in lik))
+    assert [post.intentions[f"i{k}"] for k in range(20)] == pytest.approx([x / sum(w) for x in w], abs=1e-12)
 
 
 def test_likert_formula_5_1():
@@ -94,7 +130,7 @@ def test_no_achievable_intention_gives_zeros_and_actions_from_geometry():
     assert g.enumerate({}, APPROACH_TABLE).actions == pytest.approx(post.actions)
 
 
-def test_pgmpy_and_enumeration_agree_on_random_evidence():
+def test_compiled_pgmpy_and_enumeration_agree_on_random_evidence():
     d = domain()
     rng = random.Random(7)
     names = ["drink_water", "reorder_table", "eat_cookie", "read_book"]
@@ -112,9 +148,10 @@ def test_pgmpy_and_enumeration_agree_on_random_evidence():
                 if rng.random() < 0.8:
                     obs[(a.id, kind)] = rng.choice(["close", "medium", "far", "out_of_range"]) if kind.endswith(
                         "distance") else rng.choice([True, False])
-        p, e = g.query(ctx, obs), g.enumerate(ctx, obs)
-        assert p.intentions == pytest.approx(e.intentions, abs=1e-9)
-        assert p.actions == pytest.approx(e.actions, abs=1e-9)
+        p, v, e = g.query(ctx, obs), g.query_pgmpy(ctx, obs), g.enumerate(ctx, obs)
+        for other in (v, e):
+            assert p.intentions == pytest.approx(other.intentions, abs=1e-9)
+            assert p.actions == pytest.approx(other.actions, abs=1e-9)
 
 
 def test_graph_without_intentions_uses_observations_only():
