@@ -19,6 +19,7 @@ SUITES = {
     "observer": "situation assessment and belief update time vs entities and humans",
     "replay": "recording throughput and loss, replay speed with --check",
     "web": "bus-to-browser and tap-to-bus latency in a real browser",
+    "intentions": "Intention Graph build and update time vs intentions and actions, MDP solve time vs state variables",
 }
 
 

@@ -1,0 +1,372 @@
+"""``hri bench intentions``: Intention Graph build and update time, human MDP solve time (4.2).
+
+Metrics, each the median over repetitions of the measuring thread's CPU time (``time.thread_time``):
+
+* ``ig_build_ms``: one :class:`~services.intention_recognition.graph.IntentionGraph` built from
+  synthetic nodes and its pgmpy network built and checked (``.model()``), for N intentions (2, 5,
+  10, 20) x A grounded actions (2, 10, 50). Three boolean contexts; each intention has one or two
+  of them as parents with a random table; actions alternate hand observations
+  (``hand_distance``, ``hand_toward``) and body ones; ``P(a | I)`` is a Dirichlet draw per
+  intention (seeded); the toward and distance tables are the thesis defaults of
+  :class:`~schemas.domain.RecognitionSettings`. The baseline is the smallest case (N=2, A=2) run in
+  the same process, so ``ratio`` shows how the cost grows.
+* ``ig_update_ms``: one recogniser tick on an already built graph: new evidence (a random valid
+  value for every observation node, each context observed with probability 1/2) and
+  ``graph.query(...)``. The baseline is pgmpy's plain ``VariableElimination(graph.model())``
+  constructed anew and queried for the same variables on the same evidence (``graph._evidence``)
+  every tick; ``ratio`` is ours over the baseline (below 1 is better). Every tick the two
+  posteriors are compared: ``ig_update_max_abs_diff`` is the largest absolute difference over the
+  grid and the cookie IG in units of the tolerance 1e-9 (below 1 they agree; the raw difference
+  is ``params.max_abs_diff``).
+  ``ig_update_ms`` with params ``{"scenario": "cookie"}`` is the user-study IG of the cookie
+  scenario (5.1.2): Max at the table, the IG built as ``HumanRecognizer.step`` builds it (action
+  nodes applicable in his belief model, ``P(a | I)`` from the cached human MDPs of the scenario's
+  intentions). The target is an update under 5 ms: ``ig_update_target_ratio`` is that time over
+  5 ms (below 1 meets it).
+* ``mdp_solve_ms``: :meth:`HumanMDP.solve` (vectorised value iteration) on an explored state space
+  as the state variables grow: a synthetic domain of k switches (goal: all on; each switch can be
+  turned on and off, so 2^k reachable states), k = 2, 4, ..., 12, and the household domain's
+  ``drink_water`` for Greg (4.4) with 0 and 1 extra glass and bottle on the table. ``params`` give
+  the state variables, states and actions (and ``explore_ms``, the breadth-first exploration that
+  precedes the first solve). The baseline is the smallest synthetic case.
+
+While the graph has one boolean node per intention and an exclusive-or node over all of them, its
+pgmpy tables grow as 2^N: cells with N above :data:`MAX_EXPONENTIAL_N` are then skipped (said on
+stderr and in the ``structure`` param).
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import sys
+import time
+import warnings
+
+import numpy as np
+
+from ._common import Result, median
+
+INTENTIONS = (2, 5, 10, 20)
+ACTIONS = (2, 10, 50)
+QUICK_INTENTIONS = (2, 3)
+QUICK_ACTIONS = (2, 4)
+SWITCHES = (2, 4, 6, 8, 10, 12)
+QUICK_SWITCHES = (2, 3)
+HOUSEHOLD_EXTRA = (0, 1)
+CONTEXTS = 3
+TARGET_MS = 5.0
+TOLERANCE = 1e-9
+MAX_EXPONENTIAL_N = 10
+CLOCK = time.thread_time
+"""CPU time of the measuring thread: the cost on one core, not disturbed by other processes on a
+loaded machine."""
+
+
+def _pgmpy_ve():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        from pgmpy.inference import VariableElimination
+    return VariableElimination
+
+
+# -- synthetic graphs ---------------------------------------------------------------------------
+def synthetic_nodes(n_intentions: int, n_actions: int, seed: int = 0):
+    """Contexts, intention nodes, action nodes and ``P(a | I)`` of a random IG (seeded)."""
+    from services.intention_recognition.graph import BOOL_STATES, ActionNode, ContextNode, IntentionNode
+
+    rng = np.random.default_rng([seed, n_intentions, n_actions])
+    contexts = {}
+    for k in range(CONTEXTS):
+        p = float(rng.uniform(0.2, 0.8))
+        contexts[f"c{k}"] = ContextNode(f"c{k}", BOOL_STATES, (1 - p, p))
+    names = list(contexts)
+    intentions = []
+    for i in range(n_intentions):
+        parents = tuple(sorted(rng.choice(names, size=int(rng.integers(1, 3)), replace=False).tolist()))
+        table = {combo: float(rng.uniform(0.1, 0.9))
+                 for combo in itertools.product(*(contexts[p].states for p in parents))}
+        intentions.append(IntentionNode(f"i{i}", parents, table))
+    actions = [ActionNode(f"a{j}", ("hand_distance", "hand_toward") if j % 2 == 0 else ("body_distance", "body_toward"))
+               for j in range(n_actions)]
+    dists = {}
+    for node in intentions:
+        w = rng.dirichlet(np.ones(n_actions))
+        dists[node.name] = {a.id: float(x) for a, x in zip(actions, w)}
+    return contexts, intentions, actions, dists
+
+
+def build_graph(contexts, intentions, actions, dists):
+    from schemas.domain import RecognitionSettings
+    from services.intention_recognition.graph import IntentionGraph
+
+    s = RecognitionSettings()
+    return IntentionGraph(contexts, intentions, actions, dists, toward_table=s.toward_table,
+                          distance_table=s.distance_table)
+
+
+def random_evidence(graph, rng: np.random.Generator):
+    """One tick's evidence: every observation node a random valid value, contexts half observed."""
+    from services.intention_recognition.graph import obs_states
+
+    ctx = {name: str(rng.choice(node.states)) for name, node in graph.contexts.items() if rng.random() < 0.5}
+    obs = {(a.id, kind): str(rng.choice(obs_states(kind))) for a in graph.actions for kind in a.observations}
+    return ctx, obs
+
+
+def structure(graph) -> str:
+    """``'xor'`` while one exclusive-or node has every intention as a parent (a table of 2^N columns)."""
+    model = graph.model()
+    if "one_intention" in model.nodes() and len(graph.intentions) > 1:
+        parents = len(model.get_cpds("one_intention").variables) - 1
+        if parents == len(graph.intentions):
+            return "xor"
+    return "categorical"
+
+
+# -- the baseline and the comparison ------------------------------------------------------------
+def query_variables(graph) -> list[str]:
+    """What ``graph.query`` reports: the intention nodes (``int:NAME``, else one categorical
+    ``intention`` node) and the action node."""
+    nodes = set(graph.model().nodes())
+    ints = sorted(n for n in nodes if str(n).startswith("int:"))
+    if not ints and "intention" in nodes:
+        ints = ["intention"]
+    return ints + ["action"]
+
+
+def baseline_query(graph, ctx, obs):
+    """pgmpy's plain variable elimination, the engine rebuilt for this one query."""
+    ve = _pgmpy_ve()(graph.model())
+    ev = graph._evidence(ctx, obs)
+    return ve.query(query_variables(graph), evidence=ev, joint=False, show_progress=False)
+
+
+def max_abs_diff(post, factors) -> float:
+    """Largest difference between a :class:`Posterior` and the baseline's marginals."""
+    diff = 0.0
+    seen_int, seen_act = set(), set()
+    for var, f in factors.items():
+        states = f.state_names[var]
+        values = np.asarray(f.values, dtype=float)
+        if var == "action":
+            for s, v in zip(states, values):
+                if s not in post.actions:
+                    return math.inf
+                diff = max(diff, abs(post.actions[s] - v))
+                seen_act.add(s)
+        elif str(var).startswith("int:"):
+            name = var[4:]
+            if name not in post.intentions:
+                return math.inf
+            diff = max(diff, abs(post.intentions[name] - values[states.index("true")]))
+            seen_int.add(name)
+        else:  # one categorical intention node: its states are the intentions
+            for s, v in zip(states, values):
+                name = s[4:] if str(s).startswith("int:") else s
+                if name in post.intentions:
+                    diff = max(diff, abs(post.intentions[name] - v))
+                    seen_int.add(name)
+                elif v > 1e-12:
+                    return math.inf  # probability on a state the posterior does not report
+    if seen_int != set(post.intentions) or seen_act != set(post.actions):
+        return math.inf
+    return diff
+
+
+# -- timing -------------------------------------------------------------------------------------
+def _repeat(fn, reps: int, budget_s: float, least: int = 3) -> list[float]:
+    """ms of ``fn()`` per call: ``reps`` calls, fewer (at least ``least``) past ``budget_s`` of CPU."""
+    out, spent = [], 0.0
+    for _ in range(reps):
+        t0 = CLOCK()
+        fn()
+        dt = CLOCK() - t0
+        out.append(dt * 1000)
+        spent += dt
+        if len(out) >= least and spent > budget_s:
+            break
+    return out
+
+
+def measure_build(n: int, a: int, reps: int, budget_s: float) -> tuple[float, int]:
+    nodes = synthetic_nodes(n, a)
+    times = _repeat(lambda: build_graph(*nodes).model(), reps, budget_s)
+    return median(times), len(times)
+
+
+def measure_update(graph, ticks: int, budget_s: float, seed: int = 0) -> dict:
+    """Median ms of ``graph.query`` per tick and of the rebuilt-engine baseline, and their difference."""
+    rng = np.random.default_rng(seed)
+    graph.query(*random_evidence(graph, rng))  # the first query of a new graph builds its engine
+    ours, base, diff, spent = [], [], 0.0, 0.0
+    for k in range(ticks):
+        ctx, obs = random_evidence(graph, rng)
+        t0 = CLOCK()
+        post = graph.query(ctx, obs)
+        t1 = CLOCK()
+        factors = baseline_query(graph, ctx, obs)
+        t2 = CLOCK()
+        ours.append((t1 - t0) * 1000)
+        base.append((t2 - t1) * 1000)
+        diff = max(diff, max_abs_diff(post, factors))
+        spent += t2 - t0
+        if k >= 2 and spent > budget_s:
+            break
+    return {"ours": median(ours), "baseline": median(base), "diff": diff, "n": len(ours)}
+
+
+# -- the cookie scenario ------------------------------------------------------------------------
+def cookie_graph():
+    """Max's IG at the table of the cookie scenario, built as ``HumanRecognizer.step`` builds it."""
+    from sim.loader import load_scenario
+    from services.intention_recognition.entities import EntityTable, applicable
+    from services.intention_recognition.graph import ActionNode, IntentionGraph, contexts_of, intention_nodes
+    from services.intention_recognition.mdp import MDPCache
+    from services.intention_recognition.observations import observation_kinds
+
+    loaded = load_scenario("cookie")
+    domain, sc = loaded.domain, loaded.scenario
+    entities = EntityTable.from_scenario(loaded).by_type
+    human = "max"
+    state = {(human, "isAt"): "table", (human, "hasObject"): "none", (human, "isInRoom"): "living_room",
+             ("cookie_box", "isAt"): "table", ("cookie_box", "isOpen"): False, ("cookie_box", "capacity"): 1.0,
+             ("water_bottle", "isAt"): "table", ("water_bottle", "capacity"): 1.0,
+             ("mug", "isAt"): "table", ("mug", "capacity"): 0.0, ("cookies", "isAt"): "kitchen",
+             ("bob", "isAt"): "sofa", ("bob", "hasObject"): "none",
+             ("robot", "isAt"): "sofa", ("robot", "hasObject"): "none"}
+    mdps = MDPCache()
+    wanted = sc.intentions
+    int_nodes = [n for n in intention_nodes(domain) if wanted is None or n.name in wanted]
+    acts = applicable(domain, entities, human, state)
+    ids = [a.id for a in acts]
+    dists = {n.name: mdps.get(domain, n.name, human, entities).action_distribution(state, ids) for n in int_nodes}
+    nodes = [ActionNode(a.id, observation_kinds(domain.actions[a.name])) for a in acts]
+    s = domain.recognition
+    graph = IntentionGraph(contexts_of(domain), int_nodes, nodes, dists, toward_table=s.toward_table,
+                           distance_table=s.distance_table)
+    return graph, {"scenario": "cookie", "human": human, "intentions": len(int_nodes), "actions": len(nodes),
+                   "achievable": sum(d is not None for d in dists.values())}
+
+
+# -- MDPs ---------------------------------------------------------------------------------------
+def switches_domain(k: int):
+    """k switches, each turned on and off by the human; the intention: every switch on."""
+    from schemas.domain import Domain
+
+    return Domain.model_validate({
+        "name": f"switches_{k}",
+        "types": {"agent": None, "human": "agent", "switch": None},
+        "actions": {
+            "turn_on": {"parameters": {"agent": "human", "switch": "switch"}, "target": "$switch",
+                        "observation": "hand", "preconditions": [["$switch", "isOn", False]],
+                        "postconditions": [["$switch", "isOn", True]]},
+            "turn_off": {"parameters": {"agent": "human", "switch": "switch"}, "target": "$switch",
+                         "observation": "hand", "preconditions": [["$switch", "isOn", True]],
+                         "postconditions": [["$switch", "isOn", False]]},
+        },
+        "intentions": {"all_on": {"goal": [[f"s{j}", "isOn", True] for j in range(k)]}},
+    })
+
+
+def _solve_case(mdp, state, reps: int, budget_s: float) -> tuple[float, dict]:
+    t0 = CLOCK()
+    mdp.ensure(state)  # explores the reachable states and solves once
+    explore_ms = (CLOCK() - t0) * 1000
+    times = _repeat(mdp.solve, reps, budget_s)
+    return median(times), {"state_variables": len(mdp.keys), "states": len(mdp.states),
+                           "actions": len(mdp.action_ids), "truncated": mdp.truncated,
+                           "explore_ms": round(explore_ms, 3), "n": len(times)}
+
+
+def measure_switches(k: int, reps: int, budget_s: float) -> tuple[float, dict]:
+    from services.intention_recognition.mdp import HumanMDP
+
+    d = switches_domain(k)
+    entities = {"agent": ["h"], "human": ["h"], "switch": [f"s{j}" for j in range(k)]}
+    mdp = HumanMDP(d, "all_on", "h", entities)
+    ms, params = _solve_case(mdp, {(f"s{j}", "isOn"): False for j in range(k)}, reps, budget_s)
+    return ms, {"domain": "switches", **params}
+
+
+def measure_household(extra: int, reps: int, budget_s: float) -> tuple[float, dict]:
+    """Greg's DrinkWater (4.4) with ``extra`` more glasses and bottles on the table."""
+    from sim.loader import load_scenario
+    from services.intention_recognition.entities import EntityTable
+    from services.intention_recognition.mdp import HumanMDP
+
+    loaded = load_scenario("greg_drink_water")
+    entities = {t: list(v) for t, v in EntityTable.from_scenario(loaded).by_type.items()}
+    human = "greg"
+    state = {(human, "isAt"): "shelf", (human, "hasObject"): "none", ("glass", "isAt"): "table",
+             ("bottle", "isAt"): "table", ("glass", "capacity"): 0.0, ("bottle", "capacity"): 1.0,
+             ("robot", "isAt"): "kitchen", ("robot", "hasObject"): "none"}
+    for j in range(extra):
+        for base, cap in (("glass", 0.0), ("bottle", 1.0)):
+            oid = f"{base}_{j}"
+            for ids in entities.values():
+                if base in ids:
+                    ids.append(oid)
+            state[(oid, "isAt")] = "table"
+            state[(oid, "capacity")] = cap
+    mdp = HumanMDP(loaded.domain, "drink_water", human, entities)
+    ms, params = _solve_case(mdp, state, reps, budget_s)
+    return ms, {"domain": "household", "intention": "drink_water", "extra_glasses_bottles": extra, **params}
+
+
+# -- the suite ----------------------------------------------------------------------------------
+def run(args) -> list[Result]:
+    """The full grid, or with ``args.quick`` (``hri bench --quick``) a tiny one and fewer repetitions."""
+    quick = bool(getattr(args, "quick", False))
+    ns = QUICK_INTENTIONS if quick else INTENTIONS
+    as_ = QUICK_ACTIONS if quick else ACTIONS
+    build_reps, build_budget = (3, 0.3) if quick else (7, 3.0)
+    ticks, update_budget = (5, 0.5) if quick else (30, 4.0)
+    results: list[Result] = []
+
+    probe = build_graph(*synthetic_nodes(3, 2))
+    kind = structure(probe)
+    cells = [(n, a) for n in ns for a in as_ if kind != "xor" or n <= MAX_EXPONENTIAL_N]
+    skipped = [(n, a) for n in ns for a in as_ if (n, a) not in cells]
+    if skipped:
+        print(f"hri bench intentions: skipped {skipped}: the graph's exclusive-or node has 2^N parent "
+              f"configurations (N > {MAX_EXPONENTIAL_N})", file=sys.stderr)
+
+    build_base, _ = measure_build(ns[0], as_[0], build_reps, build_budget)
+    worst = 0.0
+    for n, a in cells:
+        ms, reps = measure_build(n, a, build_reps, build_budget)
+        params = {"intentions": n, "actions": a, "contexts": CONTEXTS, "n": reps, "clock": "thread_cpu",
+                  "structure": kind}
+        results.append(Result("ig_build_ms", ms, "ms", baseline=build_base, params=params))
+        graph = build_graph(*synthetic_nodes(n, a))
+        u = measure_update(graph, ticks, update_budget, seed=n * 100 + a)
+        worst = max(worst, u["diff"])
+        results.append(Result("ig_update_ms", u["ours"], "ms", baseline=u["baseline"],
+                              params={**params, "n": u["n"], "baseline": "VariableElimination rebuilt per query",
+                                      "max_abs_diff": u["diff"]}))
+    graph, params = cookie_graph()
+    u = measure_update(graph, ticks * 2, update_budget)
+    worst = max(worst, u["diff"])
+    params = {**params, "n": u["n"], "clock": "thread_cpu", "structure": structure(graph),
+              "baseline": "VariableElimination rebuilt per query", "max_abs_diff": u["diff"]}
+    results.append(Result("ig_update_ms", u["ours"], "ms", baseline=u["baseline"], params=params))
+    results.append(Result("ig_update_target_ratio", u["ours"] / TARGET_MS, "ratio", baseline=1.0,
+                          params={"scenario": "cookie", "target_ms": TARGET_MS}))
+    results.append(Result("ig_update_max_abs_diff", worst / TOLERANCE, "1e-9", baseline=1.0,
+                          params={"max_abs_diff": worst, "tolerance": TOLERANCE, "cells": len(cells) + 1,
+                                  "cookie": u["diff"]}))
+    if worst >= TOLERANCE:
+        print(f"hri bench intentions: posteriors differ from the baseline by {worst}", file=sys.stderr)
+
+    mdp_reps, mdp_budget = (3, 0.3) if quick else (9, 2.0)
+    ks = QUICK_SWITCHES if quick else SWITCHES
+    solve_base = None
+    for k in ks:
+        ms, params = measure_switches(k, mdp_reps, mdp_budget)
+        solve_base = ms if solve_base is None else solve_base
+        results.append(Result("mdp_solve_ms", ms, "ms", baseline=solve_base, params={**params, "clock": "thread_cpu"}))
+    for extra in (HOUSEHOLD_EXTRA[:1] if quick else HOUSEHOLD_EXTRA):
+        ms, params = measure_household(extra, mdp_reps, mdp_budget)
+        results.append(Result("mdp_solve_ms", ms, "ms", baseline=solve_base, params={**params, "clock": "thread_cpu"}))
+    return results

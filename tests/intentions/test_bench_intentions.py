@@ -1,0 +1,82 @@
+"""`hri bench intentions --quick` end to end through the CLI: every metric, finite, with its ratio,
+and the IG update agreeing with pgmpy's plain variable elimination (speed is measured, not tested)."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hri.bench import SUITES
+from hri.bench import intentions as bench
+
+ROOT = Path(__file__).resolve().parents[2]
+METRICS = {"ig_build_ms", "ig_update_ms", "ig_update_target_ratio", "ig_update_max_abs_diff", "mdp_solve_ms"}
+
+
+def test_quick_run_through_the_cli_reports_every_metric(tmp_path):
+    out = tmp_path / "bench.json"
+    proc = subprocess.run([sys.executable, "-m", "hri.cli", "bench", "intentions", "--quick", "--output", str(out)],
+                          cwd=ROOT, capture_output=True, text=True, timeout=280)
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads(proc.stdout)
+    assert doc == json.loads(out.read_text())
+    assert doc["suite"] == "intentions" and "intentions" in SUITES
+    results = doc["results"]
+    assert {r["metric"] for r in results} == METRICS
+    for r in results:
+        assert math.isfinite(r["value"]) and r["value"] >= 0, r
+        assert r["baseline"] is not None and r["ratio"] is not None and math.isfinite(r["ratio"]), r
+        if r["baseline"] > 0:
+            assert r["ratio"] == pytest.approx(r["value"] / r["baseline"], rel=1e-3, abs=1e-4)
+
+    grid = [r for r in results if r["metric"] == "ig_update_ms" and "scenario" not in r["params"]]
+    cells = {(r["params"]["intentions"], r["params"]["actions"]) for r in grid}
+    assert cells == {(n, a) for n in bench.QUICK_INTENTIONS for a in bench.QUICK_ACTIONS}
+    builds = {(r["params"]["intentions"], r["params"]["actions"]): r for r in results if r["metric"] == "ig_build_ms"}
+    assert set(builds) == cells
+    smallest = builds[(min(bench.QUICK_INTENTIONS), min(bench.QUICK_ACTIONS))]
+    assert smallest["baseline"] > 0 and smallest["params"]["n"] >= 3
+    for r in grid:
+        assert r["params"]["max_abs_diff"] < 1e-9 and r["params"]["n"] >= 3
+    (cookie,) = [r for r in results if r["metric"] == "ig_update_ms" and r["params"].get("scenario") == "cookie"]
+    assert cookie["params"]["intentions"] == 4 and cookie["params"]["actions"] > 2
+    assert cookie["params"]["max_abs_diff"] < 1e-9
+    (target,) = [r for r in results if r["metric"] == "ig_update_target_ratio"]
+    assert target["value"] == pytest.approx(cookie["value"] / 5.0, rel=1e-3, abs=1e-4)
+    (diff,) = [r for r in results if r["metric"] == "ig_update_max_abs_diff"]
+    assert diff["params"]["max_abs_diff"] < 1e-9 and diff["value"] < 1.0
+
+    solves = [r for r in results if r["metric"] == "mdp_solve_ms"]
+    switches = sorted((r for r in solves if r["params"]["domain"] == "switches"),
+                      key=lambda r: r["params"]["state_variables"])
+    assert [r["params"]["state_variables"] for r in switches] == list(bench.QUICK_SWITCHES)
+    assert [r["params"]["states"] for r in switches] == [2 ** k for k in bench.QUICK_SWITCHES]
+    assert switches[0]["ratio"] == pytest.approx(1.0)
+    assert any(r["params"]["domain"] == "household" and r["params"]["states"] > 10 for r in solves)
+
+
+def test_the_comparison_catches_a_wrong_posterior():
+    """The agreement check is not vacuous: a perturbed posterior or a missing action is caught."""
+    graph = bench.build_graph(*bench.synthetic_nodes(3, 4))
+    rng = np.random.default_rng(1)
+    ctx, obs = bench.random_evidence(graph, rng)
+    assert set(obs) == {(a.id, k) for a in graph.actions for k in a.observations}
+    post = graph.query(ctx, obs)
+    factors = bench.baseline_query(graph, ctx, obs)
+    assert bench.max_abs_diff(post, factors) < 1e-9
+    post.intentions["i0"] += 1e-6
+    assert bench.max_abs_diff(post, factors) == pytest.approx(1e-6, rel=1e-3)
+    del post.actions["a1"]
+    assert bench.max_abs_diff(post, factors) == math.inf
+
+
+def test_switches_mdp_has_every_subset_of_switches_as_a_state():
+    ms, params = bench.measure_switches(3, reps=3, budget_s=0.1)
+    assert params["state_variables"] == 3 and params["states"] == 8 and params["actions"] == 6
+    assert not params["truncated"] and ms > 0
