@@ -61,7 +61,7 @@ class Attribute(Strict):
         default_factory=dict,
         description=(
             "How the robot says a value of this attribute (4.3.1 warnings), keyed by the value ('*' for any): "
-            "e.g. {'0': 'the {subject} is empty'}; placeholders {subject}, {value}, {believed}."
+            "e.g. {'0': 'the {subject} is empty'}; placeholders {subject}, {value}, {believed}, and {is} ('are' after a plural subject)."
         ),
     )
 

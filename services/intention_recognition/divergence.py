@@ -92,6 +92,12 @@ def _value_key(v: object) -> str:
     return str(v)
 
 
+def plural(noun: str) -> bool:
+    """English plural by its ending: keys, cookies, glasses (not glass, bus, iris)."""
+    w = noun.split()[-1].lower() if noun.split() else ""
+    return len(w) > 2 and w.endswith("s") and not w.endswith(("ss", "us", "is"))
+
+
 def phrase(domain: Domain, d: Divergence) -> str:
     """What the robot says about one divergent fact, with the attribute's ``phrases`` of the domain."""
     attr = domain.attributes.get(d.predicate)
@@ -101,10 +107,12 @@ def phrase(domain: Domain, d: Divergence) -> str:
     if attr is not None:
         template = attr.phrases.get(value) or attr.phrases.get("*")
         if template:
-            return template.format(subject=subject, value=value.replace("_", " "), believed=believed.replace("_", " "))
+            return template.format(subject=subject, value=value.replace("_", " "), believed=believed.replace("_", " "),
+                                   **{"is": "are" if plural(subject) else "is"})
     if d.reference_value is None:
         return f"I do not know the {d.predicate} of the {subject}"
-    return f"the {subject} {d.predicate} is {value.replace('_', ' ')}, not {believed.replace('_', ' ')}"
+    verb = "are" if plural(subject) else "is"
+    return f"the {subject} {d.predicate} {verb} {value.replace('_', ' ')}, not {believed.replace('_', ' ')}"
 
 
 def warning_text(domain: Domain, report: DivergenceReport, intention: str) -> str:

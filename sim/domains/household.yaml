@@ -46,7 +46,7 @@ attributes:
   isAt:
     observability: fully_observable
     geometric: true
-    phrases: {"*": "the {subject} is no longer at the {believed}"}
+    phrases: {"*": "the {subject} {is} no longer at the {believed}"}
   isOn:
     observability: fully_observable
     geometric: true
@@ -65,7 +65,7 @@ attributes:
     observability: partially_observable
     rule: {kind: container_open}
     values: [0, 1]
-    phrases: {"0": "the {subject} is empty", "1": "the {subject} is full"}
+    phrases: {"0": "the {subject} {is} empty", "1": "the {subject} {is} full"}
   contents:
     observability: partially_observable
     rule: {kind: container_open}

@@ -73,4 +73,4 @@ expect:
     after: db_max
     warning: {human: max, intention: take_keys}
   - at: end
-    utterance_contains: "keys is no longer at the table"
+    utterance_contains: "keys are no longer at the table"

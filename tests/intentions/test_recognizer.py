@@ -160,11 +160,15 @@ def test_differing_facts_and_phrases():
     h = {("keys", "isAt"): "table", ("keys", "isVisibleBy"): "max"}
     r = {("keys", "isAt"): "bob"}
     (f,) = differing_facts("keys", h, r, {"isAt"})
-    assert phrase(domain(), f) == "the keys is no longer at the table"
+    assert phrase(domain(), f) == "the keys are no longer at the table"
     assert phrase(domain(), Divergence(subject="cookie_box", predicate="capacity", agent_value=0,
                                        reference_value=1)) == "the cookie box is full"
     assert "colour" in phrase(domain(), Divergence(subject="mug", predicate="colour", agent_value="red",
                                                     reference_value="blue"))
+    assert phrase(domain(), Divergence(subject="glasses", predicate="capacity", agent_value=1,
+                                       reference_value=0)) == "the glasses are empty"
+    assert phrase(domain(), Divergence(subject="glass", predicate="capacity", agent_value=1,
+                                       reference_value=0)) == "the glass is empty"
 
 
 def test_taking_back_needs_a_new_approach():
