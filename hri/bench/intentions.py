@@ -332,10 +332,11 @@ def run(args) -> list[Result]:
         print(f"hri bench intentions: skipped {skipped}: the graph's exclusive-or node has 2^N parent "
               f"configurations (N > {MAX_EXPONENTIAL_N})", file=sys.stderr)
 
-    build_base, _ = measure_build(ns[0], as_[0], build_reps, build_budget)
+    build_base, base_reps = measure_build(ns[0], as_[0], build_reps, build_budget)
     worst = 0.0
     for n, a in cells:
-        ms, reps = measure_build(n, a, build_reps, build_budget)
+        first = (n, a) == (ns[0], as_[0])
+        ms, reps = (build_base, base_reps) if first else measure_build(n, a, build_reps, build_budget)
         params = {"intentions": n, "actions": a, "contexts": CONTEXTS, "n": reps, "clock": "thread_cpu",
                   "structure": kind}
         results.append(Result("ig_build_ms", ms, "ms", baseline=build_base, params=params))

@@ -41,7 +41,7 @@ def test_quick_run_through_the_cli_reports_every_metric(tmp_path):
     builds = {(r["params"]["intentions"], r["params"]["actions"]): r for r in results if r["metric"] == "ig_build_ms"}
     assert set(builds) == cells
     smallest = builds[(min(bench.QUICK_INTENTIONS), min(bench.QUICK_ACTIONS))]
-    assert smallest["baseline"] > 0 and smallest["params"]["n"] >= 3
+    assert smallest["baseline"] > 0 and smallest["params"]["n"] >= 3 and smallest["ratio"] == pytest.approx(1.0)
     for r in grid:
         assert r["params"]["max_abs_diff"] < 1e-9 and r["params"]["n"] >= 3
     (cookie,) = [r for r in results if r["metric"] == "ig_update_ms" and r["params"].get("scenario") == "cookie"]
