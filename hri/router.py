@@ -32,18 +32,29 @@ def main(settings, *, stop: threading.Event | None = None, ready: threading.Even
     return 0
 
 
+def wait_until(pred, timeout: float = 15.0, interval: float = 0.05) -> bool:
+    """Poll ``pred()`` until it is true (True) or ``timeout`` seconds pass (False)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if pred():
+            return True
+        time.sleep(interval)
+    return False
+
+
 def wait_for_port(endpoint: str, timeout: float = 10.0) -> bool:
     """True once something accepts TCP connections at a ``tcp/host:port`` endpoint."""
     host = endpoint_host(endpoint)
     port = int(endpoint.rsplit(":", 1)[1])
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
+
+    def accepts() -> bool:
         try:
             with socket.create_connection((host, port), timeout=0.5):
                 return True
         except OSError:
-            time.sleep(0.05)
-    return False
+            return False
+
+    return wait_until(accepts, timeout)
 
 
 def free_port() -> int:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from hri.router import wait_until  # noqa: F401 (also used by importers of this module)
 import subprocess
 import sys
 import threading
@@ -28,15 +29,6 @@ with ZenohBus("publisher", s) as bus:
             stamp=float(i), agent="sally")
     time.sleep(1.0)
 """
-
-
-def wait_until(pred, timeout=15.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if pred():
-            return True
-        time.sleep(0.05)
-    return False
 
 
 def test_typed_round_trip_between_two_processes(router, bus_of):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from hri.router import wait_until  # noqa: F401 (also used by importers of this module)
 import time
 
 from hri.service import Barrier
@@ -26,15 +27,6 @@ def drive(bus, ticks: int, participants: list[str], *, dt: float = 0.1, scenario
         if participants and barrier.wait(t, set(participants), timeout):
             late.append(t)
     return late
-
-
-def wait_until(pred, timeout: float = 15.0) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if pred():
-            return True
-        time.sleep(0.05)
-    return False
 
 
 def rewrite(src, dst, change=None, chunk_size: int = 256 * 1024) -> int:
