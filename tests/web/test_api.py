@@ -53,7 +53,7 @@ def test_post_goal_publishes_a_goal_request(sally_ctx):
     ({"name": "dance"}, "name", "unknown goal 'dance'; known goals: bring"),
     ({"name": "bring", "priority": 500, "parameters": {"object": "ball", "location": "table"}}, "priority", "less than or equal to 100"),
     ({"name": "bring", "colour": "red", "parameters": {"object": "ball", "location": "table"}}, "colour", "Extra inputs are not permitted"),
-    ({"name": "bring", "parameters": {"object": "unicorn", "location": "table"}}, "parameters.object", "'ball', 'basket' or 'box'"),
+    ({"name": "bring", "parameters": {"object": "unicorn", "location": "table"}}, "parameters.object", "Input should be 'ball'"),  # only items are carried
     ({"name": "bring", "parameters": {"object": 3, "location": "table"}}, "parameters.object", "Input should be"),
 ])
 def test_bad_goals_get_422_naming_the_field(sally_ctx, payload, field, words):

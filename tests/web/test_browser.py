@@ -45,11 +45,11 @@ def test_tablet_sends_a_goal_that_appears_on_goals_requests(web, phone):
     goals = Collect(web.bus, "goals/requests")
     open_page(phone, web, "tablet")
     phone.tap("[data-goal='bring']")
-    phone.select_option("select[data-param='object']", "box")
-    phone.select_option("select[data-param='location']", "table")
+    phone.select_option("select[data-param='object']", "ball")
+    phone.select_option("select[data-param='location']", "box_corner")
     phone.tap("#send-goal")
     req = goals.wait(lambda m: m.name == "bring", what="the tablet's goal on goals/requests")
-    assert req.parameters == {"object": "box", "location": "table"}
+    assert req.parameters == {"object": "ball", "location": "box_corner"}
     assert req.requester == "tablet" and req.header.source == "web"
     phone.wait_for_selector(f"#goals-list li[data-goal-id='{req.goal_id}']")
     assert req.goal_id in phone.inner_text("#goal-feedback")

@@ -41,7 +41,7 @@ def test_goal_options_list_domain_goals_with_world_choices(sally):
 @pytest.mark.parametrize("name, params, loc, words", [
     ("fly", {}, ("body", "name"), "unknown goal 'fly'"),
     ("bring", {"object": "ball"}, ("body", "parameters", "location"), "needs parameter 'location'"),
-    ("bring", {"object": "unicorn", "location": "table"}, ("body", "parameters", "object"), "'unicorn' is not a known object"),
+    ("bring", {"object": "unicorn", "location": "table"}, ("body", "parameters", "object"), "'unicorn' is not a known item"),
     ("bring", {"object": "ball", "location": "table", "speed": "fast"}, ("body", "parameters", "speed"), "no parameter 'speed'"),
 ])
 def test_goal_check_names_the_wrong_field(sally, name, params, loc, words):
@@ -105,7 +105,9 @@ def test_goal_is_checked_then_published(sally):
     with pytest.raises(GoalError):
         c.goal("bring", {"object": "ball"})
     assert len(bus.network.messages("goals/requests")) == 1
-    assert c.goal("bring", {"object": "box", "location": "table"}).goal_id != req.goal_id
+    assert c.goal("bring", {"object": "ball", "location": "box_corner"}).goal_id != req.goal_id
+    with pytest.raises(GoalError, match="'box' is not a known item"):   # boxes are not carried
+        c.goal("bring", {"object": "box", "location": "table"})
 
 
 # -- bridge -------------------------------------------------------------------------------------
