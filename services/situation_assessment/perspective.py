@@ -212,12 +212,21 @@ class PerspectiveTaking:
         return np.where(enters[:, None], np.maximum(frac, inside[:, None]), frac)
 
     def _ray_start(self, aid: str, origin: Vec, end: Vec) -> Vec:
-        o = np.asarray(origin, dtype=float)
-        d = np.asarray(end, dtype=float)[None, :] - o
-        L = np.linalg.norm(d, axis=1, keepdims=True)
-        if L[0, 0] < 1e-9:
+        """:meth:`_start_fraction` for one ray, in plain floats (it runs for every single ray)."""
+        ox, oy, oz = float(origin[0]), float(origin[1]), float(origin[2])
+        dx, dy, dz = end[0] - ox, end[1] - oy, end[2] - oz
+        L = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if L < 1e-9:
             return origin
-        return tuple((o + d * self._start_fraction(aid, o, d, L))[0].tolist())
+        frac = min(AGENT_OFFSET, L / 2) / L
+        torso = self.scene.bodies.get(aid)
+        if torso is not None and dz < -1e-9:
+            t = (oz - torso.top) / -dz
+            px = ox + dx * t - torso.position[0]
+            py = oy + dy * t - torso.position[1]
+            if 0 <= t <= 1 and math.hypot(px, py) <= torso.half[0]:
+                frac = max(frac, t + 0.03 / L)
+        return (ox + dx * frac, oy + dy * frac, oz + dz * frac)
 
     def _inside_views(self, agents: dict[str, AgentState], visible: dict[str, set[str]],
                       raw: dict[tuple[str, str], Value]) -> dict[str, set[str]]:
