@@ -400,6 +400,15 @@ class IntentionGraph:
         return post
 
 
+def _table(cpd, var: str, states: Sequence[str], parent: str, parent_states: Sequence[str]) -> np.ndarray:
+    """A one-parent CPD as an array (var states x parent states) in the given state orders."""
+    names = cpd.state_names
+    values = cpd.get_values()
+    rows = [names[var].index(s) for s in states]
+    cols = [names[parent].index(s) for s in parent_states]
+    return values[np.ix_(rows, cols)]
+
+
 class _Compiled:
     """Variable elimination specialised to the IG's layers, over the CPDs of one pgmpy model.
 
@@ -432,21 +441,17 @@ class _Compiled:
             achievable = np.array([ok.get_value(one_intention="true", intention=i.name) for i in graph.intentions])
             others = np.array([np.prod(np.delete(1.0 - p_true, k, axis=0), axis=0) for k in range(n)])
             self.weight = p_true * others * achievable[:, None]          # (intentions, context combos)
-            act = model.get_cpds("action")
-            self.p_action = np.array([[act.get_value(action=x, intention=i.name) for x in self.action_ids]
-                                      for i in graph.intentions])          # (intentions, actions)
-            assert len(last) == n + 2
+            act = _table(model.get_cpds("action"), "action", self.action_ids, "intention", last)
+            self.p_action = act[:, 1:n + 1].T                               # (intentions, actions)
         else:
             self.weight = np.zeros((0, len(combos)))
-            act = model.get_cpds("action")
-            self.p_action = np.array([[act.get_value(action=x) for x in self.action_ids]])
+            self.p_action = model.get_cpds("action").get_values().reshape(1, -1)
         self.rows: dict[str, dict[str, np.ndarray]] = {}
         for b in graph.actions:
             for kind in b.observations:
                 node = obs_node(b.id, kind)
-                cpd = model.get_cpds(node)
-                self.rows[node] = {st: np.array([cpd.get_value(**{node: st, "action": x}) for x in self.action_ids])
-                                   for st in obs_states(kind)}
+                values = _table(model.get_cpds(node), node, list(obs_states(kind)), "action", self.action_ids)
+                self.rows[node] = {st: values[k] for k, st in enumerate(obs_states(kind))}
         self.n_actions = a
 
     def query(self, ev: Mapping[str, str]) -> Posterior:

@@ -285,13 +285,14 @@ class HumanRecognizer:
         """
         s = self.settings
         cands: dict[str, float] = {}
+        dist: dict[str, float] = {}
         for aid, g in by_id.items():
-            obs = self.domain.actions[g.name].observation
-            if obs == "body" or aid in self.blocked:
+            d = self._hand_distance(g)
+            if d is None or aid in self.blocked:
                 continue
-            d = self.tracker.contact_distance(self.human, obs, g.target)
-            if d is not None and d <= self._sigma(g) and not self.tracker.receding(self.human, obs, g.target):
-                cands[aid] = probs.get(aid, 0.0)
+            obs = self.domain.actions[g.name].observation
+            if d <= self._sigma(g) and not self.tracker.receding(self.human, obs, g.target):
+                cands[aid], dist[aid] = probs.get(aid, 0.0), d
         if best not in cands:
             # The IG prefers an action elsewhere (the intentions' prior on a neighbouring object),
             # yet the arm reached out and the hand stopped at this object, nearer to it than to
@@ -304,11 +305,10 @@ class HumanRecognizer:
             kept = {}
             for aid, p in cands.items():
                 g = by_id[aid]
-                obs = self.domain.actions[g.name].observation
-                d = self.tracker.contact_distance(self.human, obs, g.target)
-                if g.target in self.tracker.tops or not self.tracker.settled(self.human, obs, g.target):
+                if g.target in self.tracker.tops or \
+                        not self.tracker.settled(self.human, self.domain.actions[g.name].observation, g.target):
                     continue
-                if far is not None and d is not None and d >= far and by_id[best].target != g.target:
+                if far is not None and dist[aid] >= far and by_id[best].target != g.target:
                     continue
                 kept[aid] = p
             cands = kept
