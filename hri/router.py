@@ -32,12 +32,13 @@ def main(settings, *, stop: threading.Event | None = None, ready: threading.Even
     return 0
 
 
-def wait_until(pred, timeout: float = 15.0, interval: float = 0.05) -> bool:
-    """Poll ``pred()`` until it is true (True) or ``timeout`` seconds pass (False)."""
+def wait_until(pred, timeout: float = 15.0, interval: float = 0.05):
+    """Poll ``pred()`` until it returns something true, and return that; False after ``timeout`` s."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
-        if pred():
-            return True
+        v = pred()
+        if v:
+            return v
         time.sleep(interval)
     return False
 

@@ -29,7 +29,7 @@ import time
 import urllib.request
 from pathlib import Path
 
-from ..router import free_port, wait_for_port
+from ..router import free_port, wait_for_port, wait_until
 from ..settings import load
 from ._common import Result, median, percentile
 
@@ -86,13 +86,10 @@ def _clients(url: str) -> int:
 
 
 def _wait(pred, timeout: float, what: str):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        v = pred()
-        if v:
-            return v
-        time.sleep(0.002)
-    raise RuntimeError(f"bench web: timed out waiting for {what}")
+    v = wait_until(pred, timeout, interval=0.002)
+    if not v:
+        raise RuntimeError(f"bench web: timed out waiting for {what}")
+    return v
 
 
 def clock_offset(page, samples: int = 25) -> tuple[float, float]:

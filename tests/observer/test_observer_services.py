@@ -7,6 +7,7 @@ import time
 
 import pytest
 
+from hri.router import wait_until
 from schemas.actions import DetectedAction, Triple
 from schemas.facts import Fact, FactFrame
 from schemas.perception import Clock
@@ -57,13 +58,10 @@ def _get(bus, selector, timeout=5.0):
 
 
 def _until(pred, timeout=10.0, msg=lambda: ""):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        v = pred()
-        if v:
-            return v
-        time.sleep(0.1)
-    raise AssertionError(f"condition not met in time {msg()}")
+    v = wait_until(pred, timeout, interval=0.1)
+    if not v:
+        raise AssertionError(f"condition not met in time {msg()}")
+    return v
 
 
 def test_belief_management_database_survives_kill_9(router, bus_of):
