@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from hri.router import free_port
+from hri.router import free_port, wait_until
 
 ROOT = Path(__file__).resolve().parents[2]
 SCREENSHOTS = ROOT / "artifacts" / "screenshots"
@@ -61,13 +61,10 @@ def wait_http(url: str, proc, timeout: float = 60.0) -> None:
 
 
 def eventually(check, timeout: float = 30.0, interval: float = 0.05, what: str = "condition"):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = check()
-        if value:
-            return value
-        time.sleep(interval)
-    raise AssertionError(f"timed out after {timeout}s waiting for {what}")
+    value = wait_until(check, timeout, interval)
+    if not value:
+        raise AssertionError(f"timed out after {timeout}s waiting for {what}")
+    return value
 
 
 @dataclass
