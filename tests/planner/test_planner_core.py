@@ -203,12 +203,15 @@ def test_duplicate_detection_keeps_the_optimum():
         tapes = [f"tape{i}" for i in range(1, 5)]
         on = {t: rng.choice(["work_table", "work_table", "work_shelf"]) for t in tapes}
         reach = {a: {e for e in tapes + ["bin"] if rng.random() < 0.6} for a in ("robot", "greg")}
-        p = problem(on, reach)
+        # max_nodes alone bounds the search (deterministic); the wall-clock safety net is lifted so
+        # that a loaded machine cannot stop the search without duplicate detection early.
+        budget = Budget(max_seconds=120.0)
+        p = problem(on, reach, budget=budget)
         try:
             with_dups = Search(p).run()
         except NoPlan:
             continue
-        s = Search(problem(on, reach))
+        s = Search(problem(on, reach, budget=budget))
         s.duplicates_exact = False
         without = s.run()
         assert with_dups.optimal and without.optimal
