@@ -94,22 +94,18 @@ def table_row(rows, arrived: float | None, warm_up: float = WARM_UP) -> dict:
 def run_tests(names: list[str], out_dir: Path) -> dict[str, dict]:
     """Run the scenarios through the real pipeline, one shared router, and measure each."""
     import os
-    import signal
-    import subprocess
-    import sys
 
     from ..router import free_port, wait_for_port
     from ..scenario_runner import run_scenario
     from ..settings import load
+    from ._common import Processes
 
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
     s = load(connect=[endpoint], listen=[endpoint])
-    log = open(out_dir / "router.log", "wb")
-    router = subprocess.Popen([sys.executable, "-m", "hri.cli", "router"], env={**os.environ, **s.child_env()},
-                              stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     rows: dict[str, dict] = {}
-    try:
+    with open(out_dir / "router.log", "wb") as log, Processes(stderr=log) as procs:
+        procs.spawn(["router"], {**os.environ, **s.child_env()})
         if not wait_for_port(endpoint, timeout=15):
             raise RuntimeError("the router did not start")
         for name in names:
@@ -121,10 +117,6 @@ def run_tests(names: list[str], out_dir: Path) -> dict[str, dict]:
             row = table_row(data, arrived)
             row["expectations"] = report.summary()
             rows[name] = row
-    finally:
-        os.killpg(router.pid, signal.SIGTERM)
-        router.wait(timeout=10)
-        log.close()
     return rows
 
 
