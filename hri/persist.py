@@ -18,6 +18,7 @@ import json
 import logging
 import re
 import sqlite3
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -131,8 +132,10 @@ class StateStore:
         return self.conn.execute("SELECT 1 FROM state LIMIT 1").fetchone() is None
 
     # -- writing ------------------------------------------------------------------------------
-    def save(self, docs: dict[str, Any], *, tick: int | None = None, run_id: str | None = None) -> None:
-        """Write ``docs`` (JSON-able) and the tick / run they describe in one transaction."""
+    def save(self, docs: dict[str, Any], *, tick: int | None = None, run_id: str | None = None,
+             also: Callable[[sqlite3.Connection], None] | None = None) -> None:
+        """Write ``docs`` (JSON-able) and the tick / run they describe in one transaction; ``also``
+        writes a service's own tables in the same transaction."""
         rows = [(k, json.dumps(v, separators=(",", ":"))) for k, v in docs.items()]
         meta = [(k, v) for k, v in (("tick", None if tick is None else str(tick)), ("run", run_id)) if v is not None]
         c = self.conn
@@ -142,6 +145,8 @@ class StateStore:
                           rows)
             c.executemany("INSERT INTO meta(key, value) VALUES (?,?) ON CONFLICT(key) DO UPDATE SET value=excluded.value",
                           meta)
+            if also is not None:
+                also(c)
             c.execute("COMMIT")
         except Exception:
             c.execute("ROLLBACK")

@@ -114,6 +114,8 @@ class SituationAssessment(PerspectiveTaking):
                                             human_radius=AGENT_RADIUS["human"])
         self.beliefs = frozenset(belief_predicates(self.domain))
         self._since: dict[tuple[str, str], Fact] = {}
+        self.since_changes: tuple[list[Fact], list[tuple[str, str]]] = ([], [])
+        """Facts of the last frame whose value (and ``since``) changed, and keys no longer emitted."""
         self._held: dict[str, str] = {}
         self._see_inside: dict[str, set[str]] = {}
         self._loc_rooms: dict[str, str | None] = {}
@@ -264,6 +266,7 @@ class SituationAssessment(PerspectiveTaking):
     def _facts(self, raw: dict[tuple[str, str], Value], t: float) -> list[Fact]:
         out: list[Fact] = []
         new_since: dict[tuple[str, str], Fact] = {}
+        changed: list[Fact] = []
         for (s, p), v in raw.items():
             old = self._since.get((s, p))
             if old is not None and old.value == v and type(old.value) is type(v):
@@ -273,10 +276,58 @@ class SituationAssessment(PerspectiveTaking):
                 if obs is None:
                     obs = self._obs_cache[p] = self._observability.get(base_predicate(p), Observability.FULLY)
                 f = Fact(subject=s, predicate=p, value=v, model="robot", observability=obs, since=max(t, 0.0))
+                changed.append(f)
             new_since[(s, p)] = f
             out.append(f)
+        self.since_changes = (changed, [k for k in self._since.keys() - new_since.keys()])
         self._since = new_since
         return out
+
+    # -- a restart (docs/reliability.md, State across restarts) ------------------------------------
+    def state(self) -> dict:
+        """What the next frames' facts depend on besides those frames, JSON-able, apart from the
+        facts' onsets and the bodies' poses (:meth:`since_facts`, :meth:`poses` and their changes):
+        each agent's motion window and filter, the robot-relative windows, where objects last lay
+        free, and the lost objects. Everything else is computed from each frame alone."""
+        return {"motion": {aid: tr.state() for aid, tr in self.trackers.items()},
+                "relative": self.robot_relative.state(),
+                "rest": [[oid, place, list(pos)] for (oid, place), pos in sorted(self._rest.items())],
+                "lost": sorted(self._lost)}
+
+    def since_facts(self) -> list[Fact]:
+        """The last frame's facts, whose ``since`` the next frames keep while the value holds."""
+        return list(self._since.values())
+
+    def poses(self, ids=None) -> dict[str, list]:
+        """``id -> [kind, x, y, z, yaw, is_open]`` of the geometric model's bodies (all, or ``ids``).
+        A body keeps its pose when a frame moves it by less than 0.1 mm, so the model's poses are
+        state, not a copy of the last frame."""
+        bodies = self.scene.bodies
+        out = {}
+        for bid in (bodies if ids is None else ids):
+            b = bodies.get(bid)
+            if b is not None:
+                out[bid] = [b.kind, *b.position, b.yaw, bool(b.is_open)]
+        return out
+
+    def restore(self, state: dict, facts: list[Fact], poses: dict[str, list]) -> None:
+        """Continue from :meth:`state`, :meth:`since_facts` and :meth:`poses` of an earlier process
+        (same run): the next frames give the facts the earlier process would have given."""
+        self.trackers = {aid: MotionTracker.restored(doc, self.params.motion) for aid, doc in state.get("motion", {}).items()}
+        self.robot_relative.restore(state.get("relative", {}))
+        self._rest = {(oid, place): (float(p[0]), float(p[1]), float(p[2])) for oid, place, p in state.get("rest", [])}
+        for bid, (kind, x, y, z, yaw, is_open) in poses.items():
+            b = self.scene.bodies.get(bid)
+            if b is None:
+                if kind not in ("object", "furniture"):
+                    continue  # an agent the world does not name: added again by the frame that shows it
+                b = self.scene.add_generic(bid, kind, (float(x), float(y), float(z)))
+            if b.is_open != bool(is_open):
+                self.scene.set_open(bid, bool(is_open))
+            self.scene.move(bid, (float(x), float(y), float(z)), float(yaw), exact=True)
+        self._lost = set(state.get("lost", []))
+        self._since = {f.key: f for f in facts}
+        self.scene.moved.clear()
 
     # -- placement: isOn, isIn, isAt, isNextTo, hasObject ----------------------------------------
     @staticmethod

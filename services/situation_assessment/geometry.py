@@ -148,6 +148,8 @@ class GeometryScene:
         self.by_uid: dict[int, str] = {}
         self._shape_cache: dict[tuple, int] = {}
         self.epoch = 0
+        self.moved: set[str] = set()
+        """Bodies moved (or opened, closed) since the caller last emptied it: what a restart must restore."""
         if world is not None:
             for f in world.furniture:
                 self.add_furniture(f)
@@ -217,10 +219,11 @@ class GeometryScene:
         return self._add(agent_id, kind, "cylinder", (r, r, top / 2), (0.0, 0.0, -50.0), 0.0)
 
     # -- updating ---------------------------------------------------------------------------
-    def move(self, body_id: str, position: Vec, yaw: float) -> bool:
-        """Move a body to a perceived pose; True if it changed (bumps :attr:`epoch`)."""
+    def move(self, body_id: str, position: Vec, yaw: float, exact: bool = False) -> bool:
+        """Move a body to a perceived pose; True if it changed (bumps :attr:`epoch`). A move by less
+        than 0.1 mm (and 1e-4 rad) leaves the body where it was, unless ``exact``."""
         b = self.bodies[body_id]
-        if (abs(b.position[0] - position[0]) < 1e-4 and abs(b.position[1] - position[1]) < 1e-4
+        if not exact and (abs(b.position[0] - position[0]) < 1e-4 and abs(b.position[1] - position[1]) < 1e-4
                 and abs(b.position[2] - position[2]) < 1e-4 and abs(b.yaw - yaw) < 1e-4):
             return False
         b.position, b.yaw = position, yaw
@@ -228,11 +231,13 @@ class GeometryScene:
         if b.lid is not None and not b.is_open:
             self._place_lid(b)
         self.epoch += 1
+        self.moved.add(body_id)
         return True
 
     def set_open(self, body_id: str, is_open: bool) -> None:
         b = self.bodies[body_id]
         b.is_open = is_open
+        self.moved.add(body_id)
         if b.lid is None:
             return
         if is_open:

@@ -57,6 +57,8 @@ class MotionTracker:
         """Add a sample; return the filtered ``isMoving``."""
         if self.history and t < self.history[-1][0]:
             self.history.clear()  # time went backwards: a new run
+        elif self.history and t == self.history[-1][0]:
+            self.history.pop()  # the same frame again (a restarted service re-assesses its last tick)
         self.history.append((t, xy))
         while len(self.history) > 2 and self.history[1][0] <= t - self.params.window:
             self.history.popleft()
@@ -89,3 +91,15 @@ class MotionTracker:
 
     def toward(self, target_xy: tuple[float, float]) -> bool:
         return bool(self.moving.state) and self.approach_rate(target_xy) > self.params.toward_speed
+
+    # -- a restart (docs/reliability.md, State across restarts) ----------------------------------
+    def state(self) -> dict:
+        """The window's samples and the filter's state, JSON-able."""
+        return {"history": [[t, [x, y]] for t, (x, y) in self.history], "moving": bool(self.moving.state)}
+
+    @classmethod
+    def restored(cls, doc: dict, params: MotionParams) -> "MotionTracker":
+        tr = cls(params=params)
+        tr.history.extend((float(t), (float(xy[0]), float(xy[1]))) for t, xy in doc["history"])
+        tr.moving.state = bool(doc["moving"])
+        return tr

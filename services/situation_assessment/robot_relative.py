@@ -59,6 +59,8 @@ class _History:
     def add(self, t: float, hand_d: float | None, body_d: float, window: float) -> None:
         if self.samples and t < self.samples[-1][0]:
             self.samples.clear()
+        elif self.samples and t == self.samples[-1][0]:
+            self.samples.pop()  # the same frame again (a restarted service re-assesses its last tick)
         self.samples.append((t, hand_d, body_d))
         while len(self.samples) > 2 and self.samples[1][0] <= t - window:
             self.samples.popleft()
@@ -93,6 +95,14 @@ class RobotRelative:
         self.gap = robot_radius + human_radius
         self.params = params or RobotRelativeParams()
         self.history: dict[str, _History] = {}
+
+    def state(self) -> dict:
+        """Each human's window of (time, hand distance, body distance), JSON-able."""
+        return {hid: [list(s) for s in h.samples] for hid, h in self.history.items()}
+
+    def restore(self, doc: dict) -> None:
+        self.history = {hid: _History(deque((float(t), None if hd is None else float(hd), float(bd))
+                                            for t, hd, bd in samples)) for hid, samples in doc.items()}
 
     def facts(self, t: float, humans: list[HumanView], robot_base: Vec, robot_head: Vec,
               robot_hand: Vec) -> dict[tuple[str, str], Value]:

@@ -224,3 +224,87 @@ def test_queued_inputs_survive_a_kill_and_are_applied_once(tmp_path):
     bm2.on_tick(Clock(tick=2, time=0.1, dt=0.05, run_id="r"))
     assert len(bm2.db.history("max", "max", "hasEaten")) == 1 and bm2.pending == []
     bm2.terminate()
+
+
+# -- situation assessment -------------------------------------------------------------------------
+def _sa_run(tmp_path, restart_at: int | None, *, after: bool = False, scenario: str = "greg_changes_intention",
+            ticks: int = 230):
+    """The simulator's frames of ``scenario`` through the real adapter, a clock per tick. With
+    ``restart_at`` the process is replaced by a new one at that tick: one that never saw the tick
+    (``after=False``), or one that had handled it and stored its state but died before its ack
+    (``after=True``); either way the resync gives the new process the tick's frame and events again.
+    Returns the facts published, one per tick (a re-published copy must equal the first)."""
+    from services.situation_assessment.adapter import SituationAssessmentService
+    from sim.core import Simulator
+    from sim.loader import load_scenario
+
+    net = FakeNetwork()
+    settings = load(scenario=scenario, data_dir=tmp_path)
+    sim = FakeBus("sim", network=net)
+    cur = {}
+
+    def start():
+        sa = SituationAssessmentService(settings)
+        bus = FakeBus("situation_assessment", network=net)
+        sa.setup(bus)
+        cur.update(sa=sa, bus=bus)
+
+    def send(out):
+        for e in out.events:
+            sim.publish("perception/events", e, stamp=out.time)
+        sim.publish("perception/entities", out.frame, stamp=out.time)
+
+    start()
+    with Simulator(load_scenario(scenario)) as world:
+        while not world.finished and world.tick < ticks:
+            out = world.step()
+            clock = Clock(tick=out.tick, time=out.time, dt=0.05, run_id="run-1")
+            send(out)
+            if out.tick == restart_at:
+                if after:
+                    cur["sa"].on_tick(clock)  # handled and stored, then killed before its ack
+                net.buses.remove(cur["bus"])
+                cur["sa"].terminate()
+                start()
+                send(out)  # the resync
+            cur["sa"].on_tick(clock)
+    cur["sa"].terminate()
+    facts: dict[int, dict] = {}
+    for key, m in net.log:
+        if m is None or not key.endswith("/world/facts"):
+            continue
+        body = m.body()
+        assert facts.setdefault(body["tick"], body) == body, f"a copy of tick {body['tick']} differs"
+    return facts
+
+
+@pytest.mark.slow
+def test_a_restarted_situation_assessment_continues_exactly(tmp_path):
+    """The facts after a restart are those of the uninterrupted run: every ``since``, the motion
+    filter (``isMoving`` with its hysteresis, ``isMovingToward``), the robot-relative trends and the
+    places where objects last lay (hidden places) continue from the stored state."""
+    clean = _sa_run(tmp_path / "a", None)
+    assert len(clean) == 230
+    moving = [t for t, b in clean.items() if any(f["subject"] == "greg" and f["predicate"] == "isMoving"
+                                                   and f["value"] is True for f in b["facts"])]
+    assert moving and min(moving) < 160 < max(moving)  # greg walks across the restarts
+    for at, after in ((160, False), (161, True), (40, False)):
+        again = _sa_run(tmp_path / f"b{at}", at, after=after)
+        diff = [t for t in clean if clean[t] != again.get(t)]
+        assert not diff, f"restart at tick {at} ({'after' if after else 'before'} it): ticks {diff[:5]}... differ"
+
+
+@pytest.mark.slow
+def test_without_its_state_a_restarted_situation_assessment_changes_its_facts(tmp_path):
+    """The check above can fail: the same restart without the stored state gives other facts
+    (every onset moves to the restart, and Greg, walking, is not moving for a few frames)."""
+    from services.situation_assessment import adapter
+
+    clean = _sa_run(tmp_path / "a", None, ticks=200)
+    saved = adapter.SituationAssessmentService.on_run
+    adapter.SituationAssessmentService.on_run = lambda self, clock: setattr(self, "run_id", clock.run_id)
+    try:
+        again = _sa_run(tmp_path / "b", 160, ticks=200)
+    finally:
+        adapter.SituationAssessmentService.on_run = saved
+    assert [t for t in clean if clean[t] != again[t]] == list(range(160, 200))
