@@ -3,6 +3,8 @@
 * :func:`rotate` moves a data file aside as ``NAME.N.EXT`` (first free N, with its ``-wal`` and
   ``-shm`` companions), the way the recorder keeps ``NAME.N.mcap``: a new run never deletes what
   an earlier one stored.
+* :func:`keep_broken` moves a file that cannot be read aside as ``NAME.broken.N.EXT`` (the state
+  stores here and the fact Database of belief management), with an ERROR naming it.
 * :class:`StateStore` is one SQLite file per service and scenario holding JSON documents (one
   row per name), the run id they belong to and the last tick they describe, written in one
   transaction per tick (WAL mode, ``synchronous=NORMAL``: a killed process loses at most the
@@ -44,6 +46,15 @@ def rotate(path: Path | str, tag: str = "") -> Path | None:
         side = Path(str(path) + extra)
         if side.exists():
             side.rename(Path(str(kept) + extra))
+    return kept
+
+
+def keep_broken(path: Path | str, why: str, what: str = "state file") -> Path | None:
+    """A broken data file is bad input, not a reason to stop a service or to delete it: move it
+    aside as ``NAME.broken.N.EXT`` (with its ``-wal`` / ``-shm``), say so (ERROR, naming the file,
+    the problem and where it was kept) and return the new name; the caller starts afresh."""
+    kept = rotate(path, tag="broken")
+    log.error("%s %s: %s; kept as %s, starting afresh", what, path, why, kept)
     return kept
 
 
@@ -92,9 +103,8 @@ class StateStore:
         if conn is not None:
             conn.close()
             self.conn = None
-        kept = rotate(self.path, tag="broken")
+        kept = keep_broken(self.path, why)
         self.broken.append((kept, why))
-        log.error("state file %s: %s; kept as %s, starting afresh", self.path, why, kept)
         return kept
 
     # -- reading ------------------------------------------------------------------------------
@@ -165,4 +175,4 @@ class StateStore:
         self.conn.close()
 
 
-__all__ = ["StateStore", "rotate", "state_path"]
+__all__ = ["StateStore", "keep_broken", "rotate", "state_path"]

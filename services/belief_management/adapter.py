@@ -22,7 +22,9 @@ belongs to one run (``Clock.run_id``): a clock of another run moves the file asi
 ``beliefs-SCENARIO.N.sqlite`` and starts an empty one; a clock that goes back within a run is
 ignored by the lockstep gate and never deletes anything. The last perception frame is not kept:
 the resync re-sends it (situation assessment re-publishes its last output), and in real time the
-next one arrives within a tick.
+next one arrives within a tick. A Database file that cannot be read is kept aside as
+``beliefs-SCENARIO.broken.N.sqlite`` (an ERROR on the log and on ``diagnostics/belief_management``
+names it) and the run starts afresh.
 """
 
 from __future__ import annotations
@@ -37,7 +39,7 @@ from schemas.actions import DetectedAction
 from schemas.db import DbReply
 from schemas.facts import BeliefModel, Divergences, FactFrame
 from schemas.keys import ID
-from schemas.enums import TaskState
+from schemas.enums import Severity, TaskState
 from schemas.perception import Clock
 from schemas.tasks import TaskStatus
 
@@ -90,6 +92,10 @@ class BeliefManagementService(Service):
     def _restore(self) -> None:
         """Models, initialised humans and the queued inputs from the Database (a restart)."""
         models = self.db.load()
+        for kept, why in self.db.broken:  # said on the bus too: a broken Database is a fault to see
+            self.bus.diagnose(f"fact database {self.db.path}: {why}; kept as {kept}, starting afresh",
+                              severity=Severity.ERROR)
+        self.db.broken = []
         if models:
             start = self.db.start_stamp()
             self.core.restore(models, self.db.presence(), first_seen=self.db.first_seen(),

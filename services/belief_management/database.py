@@ -23,7 +23,10 @@ last tick applied (``tick``). Table ``inputs(kind, ident, payload, stamp, applie
 detected actions and ended tasks belief management queued, as they arrived (``applied`` NULL
 until the tick that applied them): a restarted service applies the queued ones and never applies
 one twice (issue 18.2). The file's layout version is ``PRAGMA user_version``
-(:data:`SCHEMA_VERSION`); older files are migrated on open, newer ones refused.
+(:data:`SCHEMA_VERSION`); older files are migrated on open, newer ones refused. A file that is
+not SQLite, fails SQLite's integrity check or holds a fact row that cannot be read is kept aside
+as ``NAME.broken.N.sqlite`` with an ERROR naming it, and an empty Database takes its place
+(:meth:`FactDatabase._keep_broken`, like the state files of :mod:`hri.persist`).
 """
 
 from __future__ import annotations
@@ -147,19 +150,51 @@ class FactDatabase:
     def __init__(self, path: Path | str) -> None:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.broken: list[tuple[Path | None, str]] = []
+        """Broken files kept aside so far (``NAME.broken.N.sqlite``) and what was wrong with each."""
         try:
-            self.conn = sqlite3.connect(str(self.path), check_same_thread=False, isolation_level=None)
-            self.conn.execute("PRAGMA journal_mode=WAL")
-            self.conn.execute("PRAGMA synchronous=NORMAL")
-            version = self.conn.execute("PRAGMA user_version").fetchone()[0]
+            self._open()
+        except sqlite3.DatabaseError as exc:
+            self._keep_broken(f"not a usable SQLite file ({exc})")
+            self._open()
+
+    def _open(self) -> None:
+        """Open (creating or migrating) the file; a file of a newer layout is refused
+        (:class:`SelectorError`: it is not broken, a newer program wrote it), one SQLite cannot
+        read or whose integrity check fails raises :class:`sqlite3.DatabaseError`."""
+        self.conn = conn = sqlite3.connect(str(self.path), check_same_thread=False, isolation_level=None)
+        try:
+            conn.execute("PRAGMA journal_mode=WAL")
+            conn.execute("PRAGMA synchronous=NORMAL")
+            version = conn.execute("PRAGMA user_version").fetchone()[0]
             if version > SCHEMA_VERSION:
                 raise SelectorError(f"fact database {self.path} has layout version {version}, newer than this "
                                     f"program's {SCHEMA_VERSION}; use a newer version or another data directory")
-            self.conn.executescript(SCHEMA)
+            problems = [r[0] for r in conn.execute("PRAGMA quick_check")]
+            if problems != ["ok"]:
+                raise sqlite3.DatabaseError(f"integrity check: {'; '.join(map(str, problems[:3]))}")
+            conn.executescript(SCHEMA)
             if version < SCHEMA_VERSION:
                 self._migrate(version)
-        except sqlite3.DatabaseError as exc:
-            raise SelectorError(f"fact database {self.path} is not usable: {exc}") from exc
+        except BaseException:
+            conn.close()
+            raise
+
+    def _keep_broken(self, why: str) -> Path | None:
+        """A Database that cannot be read is bad input, not a reason to stop belief management or to
+        delete it (:func:`hri.persist.keep_broken`): kept as ``NAME.broken.N.sqlite``, an ERROR
+        names it, and an empty Database takes its place."""
+        from hri.persist import keep_broken
+
+        conn = getattr(self, "conn", None)
+        if conn is not None:
+            try:
+                conn.close()
+            except sqlite3.Error:
+                pass
+        kept = keep_broken(self.path, why, what="fact database")
+        self.broken.append((kept, why))
+        return kept
 
     def _migrate(self, version: int) -> None:
         """Bring a file of an older layout to :data:`SCHEMA_VERSION`, keeping every row.
@@ -313,10 +348,20 @@ class FactDatabase:
         return [_row_fact(r) for r in rows]
 
     def load(self) -> dict[str, dict[tuple[str, str], Fact]]:
-        """Every agent's current model, to continue after a restart."""
-        models: dict[str, dict[tuple[str, str], Fact]] = {a: {} for a in self.agents()}
-        rows = self.conn.execute(f"SELECT {self.COLUMNS} FROM facts WHERE until IS NULL")
-        for r in rows:
-            f = _row_fact(r)
-            models.setdefault(f.model, {})[f.key] = f
-        return models
+        """Every agent's current model, to continue after a restart. A row that cannot be read (a
+        damaged file) keeps the file aside and gives an empty Database (:meth:`_keep_broken`): a
+        restore is all or nothing."""
+        try:
+            models: dict[str, dict[tuple[str, str], Fact]] = {a: {} for a in self.agents()}
+            rows = self.conn.execute(f"SELECT {self.COLUMNS} FROM facts WHERE until IS NULL")
+            for r in rows:
+                try:
+                    f = _row_fact(r)
+                except (TypeError, ValueError) as exc:
+                    raise ValueError(f"fact {r[0]} {r[1]} {r[2]} = {r[3]!r} cannot be read ({exc})") from None
+                models.setdefault(f.model, {})[f.key] = f
+            return models
+        except (sqlite3.DatabaseError, ValueError) as exc:
+            self._keep_broken(str(exc))
+            self._open()
+            return {}

@@ -146,6 +146,34 @@ def test_a_new_file_has_the_current_layout_and_a_newer_one_is_refused(tmp_path):
     con.close()
     with pytest.raises(SelectorError, match="layout version 9, newer"):
         FactDatabase(tmp_path / "future.sqlite")
-    (tmp_path / "junk.sqlite").write_bytes(b"this is not a database" * 100)
-    with pytest.raises(SelectorError, match="not usable"):
-        FactDatabase(tmp_path / "junk.sqlite")
+
+
+def test_a_broken_file_is_kept_aside_named_and_replaced_by_an_empty_database(tmp_path, caplog):
+    """Not SQLite, a damaged page, a fact row that is not JSON: each is kept as
+    NAME.broken.N.sqlite (byte for byte), an ERROR names the file, the problem and where it went,
+    and an empty Database works in its place (before, belief management refused to start)."""
+    junk = tmp_path / "beliefs.sqlite"
+    junk.write_bytes(b"this is not a database" * 100)
+    with caplog.at_level("ERROR", logger="hri.persist"), FactDatabase(junk) as db:
+        kept = tmp_path / "beliefs.broken.1.sqlite"
+        assert kept.read_bytes() == b"this is not a database" * 100
+        assert [k for k, _ in db.broken] == [kept] and "not a usable SQLite file" in db.broken[0][1]
+        assert any(str(junk) in r.getMessage() and str(kept) in r.getMessage() for r in caplog.records)
+        db.apply([("sally", ("ball", "isIn"), fact("ball", "isIn", "box"))], 1.0)
+        assert [f.value for f in db.current("sally")] == ["box"]
+        db.conn.execute("UPDATE facts SET value='{not json'")  # a row damaged on disk
+        assert db.load() == {} and db.current("sally") == []
+        assert db.broken[-1][0] == tmp_path / "beliefs.broken.2.sqlite" and "cannot be read" in db.broken[-1][1]
+    with FactDatabase(tmp_path / "beliefs.broken.2.sqlite") as old:  # kept as it was
+        assert old.conn.execute("SELECT value FROM facts").fetchall() == [("{not json",)]
+    damaged = tmp_path / "damaged.sqlite"
+    with FactDatabase(damaged) as db:
+        db.apply([("sally", (f"o{i}", "isIn"), fact(f"o{i}", "isIn", "x" * 200)) for i in range(400)], 1.0)
+        db.conn.execute("PRAGMA wal_checkpoint(TRUNCATE)")
+    data = bytearray(damaged.read_bytes())
+    assert len(data) > 8 * 4096
+    data[3 * 4096:6 * 4096] = b"\xff" * (3 * 4096)  # pages of the table and its indexes overwritten
+    damaged.write_bytes(bytes(data))
+    with FactDatabase(damaged) as db:
+        assert db.broken and db.broken[0][0] == tmp_path / "damaged.broken.1.sqlite"
+        assert db.load() == {} and db.conn.execute("PRAGMA quick_check").fetchone()[0] == "ok"

@@ -308,3 +308,23 @@ def test_without_its_state_a_restarted_situation_assessment_changes_its_facts(tm
     finally:
         adapter.SituationAssessmentService.on_run = saved
     assert [t for t in clean if clean[t] != again[t]] == list(range(160, 200))
+
+
+def test_belief_management_starts_afresh_on_a_broken_database_and_says_so(tmp_path):
+    """Before, a Database file that is not SQLite made belief management refuse to start (and the
+    launcher restart it into the same refusal); now the file is kept aside and an ERROR on
+    ``diagnostics/belief_management`` names it."""
+    from services.belief_management.adapter import BeliefManagementService
+
+    settings = load(scenario="cookie", data_dir=tmp_path)
+    (tmp_path / "beliefs-cookie.sqlite").write_bytes(b"\x00garbage" * 500)
+    net = FakeNetwork()
+    bm = BeliefManagementService(settings)
+    bm.setup(FakeBus("belief_management", network=net))
+    bm.on_tick(Clock(tick=0, time=0.0, dt=0.05, run_id="r"))
+    kept = tmp_path / "beliefs-cookie.broken.1.sqlite"
+    assert kept.read_bytes() == b"\x00garbage" * 500 and bm.db.tick() == 0
+    errors = [m.body()["reason"] for key, m in net.log
+              if m is not None and key.endswith("/diagnostics/belief_management") and m.body()["severity"] == "error"]
+    assert len(errors) == 1 and str(tmp_path / "beliefs-cookie.sqlite") in errors[0] and str(kept) in errors[0]
+    bm.terminate()
