@@ -124,6 +124,12 @@ class TickGate:
             bus.subscribe("sync/ack/{service}", self._on_ack)
         for name in sorted(self._known or ()):
             bus.subscribe("sync/ack/{service}", self._on_ack, service=name)
+        self.awaiting: set[str] = set()
+        """Real time: upstream services alive (liveliness token) that have not acked yet; waited for
+        like live ones until their first ack or one deadline (see :meth:`upstream`)."""
+        watch = getattr(bus, "watch_alive", None)
+        if watch is not None and self._known:
+            watch(self._on_alive)
 
     def close(self) -> None:
         """Stop the real-time deadline timer: no tick is handled by a deadline afterwards."""
@@ -208,16 +214,29 @@ class TickGate:
             st = ack.header.source_tick if ack.header is not None else None
             self.src[ack.service] = ack.tick if st is None else st
         self.heard[ack.service] = time.monotonic()
+        self.awaiting.discard(ack.service)
         self._check()
+
+    def _on_alive(self, service: str, alive: bool) -> None:
+        """A liveliness token of an upstream service appeared or went (real time, :attr:`awaiting`)."""
+        if self._known is None or service not in self._known:
+            return
+        if alive and time.monotonic() - self.heard.get(service, -2 * LIVE_SECONDS) >= LIVE_SECONDS:
+            self.awaiting.add(service)
+        elif not alive:
+            self.awaiting.discard(service)
 
     def upstream(self, clock: Clock) -> set[str]:
         """The upstream services whose outputs tick ``clock`` takes: the participants' (lockstep),
-        or those that acked within :data:`LIVE_SECONDS` (real time)."""
+        or in real time those that acked within :data:`LIVE_SECONDS` and those alive that have not
+        acked yet (:attr:`awaiting`: at the first tick of ``hri up`` nobody has acked, and belief
+        management handled tick 0 without the facts of tick 0; a started service that never acks
+        is waited for until one deadline only)."""
         if clock.mode == "lockstep":
             return self._upstream
         now = time.monotonic()
         return {u for u in (self._known if self._known is not None else self.heard)
-                if now - self.heard.get(u, -2 * LIVE_SECONDS) < LIVE_SECONDS}
+                if now - self.heard.get(u, -2 * LIVE_SECONDS) < LIVE_SECONDS} | self.awaiting
 
     def waited_for(self, clock: Clock) -> set[str]:
         """The upstream services whose ack of ``clock`` this gate waits for."""
@@ -250,6 +269,8 @@ class TickGate:
     def _fire(self) -> None:
         clock, self.pending = self.pending, None
         assert clock is not None
+        if self.awaiting:  # waited for once (until the deadline, or the next clock): not again until they ack
+            self.awaiting -= {u for u in self.awaiting if self.acks.get(u, -1) < clock.tick}
         if self._timer is not None:
             self._timer.cancel()
         set_tick = getattr(self.bus, "set_source_tick", None)

@@ -106,6 +106,8 @@ class BeliefManagementService(Service):
                      ", ".join(sorted(self.core.first_seen)) or "nobody")
         self.start_saved = self.db.start_stamp() is not None
         self.done_tick = -1
+        self.last_clock: Clock | None = None
+        """The clock of the last tick committed (this process, this run)."""
         feedback = self.db.meta("feedback")
         self.feedback_saved = feedback or ""
         if feedback:
@@ -140,6 +142,15 @@ class BeliefManagementService(Service):
 
     def _on_facts(self, frame: FactFrame, _) -> None:
         self.frame = frame
+        last = self.last_clock
+        if last is not None and last.mode != "lockstep" and self.done_tick < 0 and frame.tick <= last.tick:
+            # real time: the run's first perception came after its tick was handled without any (the
+            # deadline or the next clock); observed at once, as of that tick, rather than a tick later
+            log.info("facts of tick %d after tick %d was handled without perception: observed as of tick %d",
+                     frame.tick, last.tick, last.tick)
+            self.core.observe(frame, last.time, self.humans)
+            self.done_tick = frame.tick
+            self._commit(last)
 
     def _on_ground_truth(self, action: DetectedAction, _) -> None:
         if self.ground_truth and self._queue("action", action.action_id, action):
@@ -233,6 +244,12 @@ class BeliefManagementService(Service):
         if frame is not None and frame.tick != self.done_tick:
             self.core.observe(frame, t, self.humans)
             self.done_tick = frame.tick
+        self._commit(clock, applied)
+
+    def _commit(self, clock: Clock, applied=()) -> None:
+        """The tick's changes into the Database (one transaction), then every model published."""
+        t = clock.time
+        self.last_clock = clock
         meta = {}
         if self.core.start_stamp is not None and not self.start_saved:
             meta["start"], self.start_saved = str(self.core.start_stamp), True

@@ -149,3 +149,32 @@ def test_source_tick_follows_the_input_being_handled_and_can_be_given():
     for bad in (-1, 1.5, "3", True):
         with pytest.raises(ValueError):
             a.publish("world/facts", FactFrame(tick=8, facts=[]), source_tick=bad)
+
+
+def test_at_the_first_tick_an_alive_upstream_that_has_not_acked_yet_is_waited_for(monkeypatch):
+    """Under ``hri up`` nobody has acked before tick 0: belief management handled tick 0 on its clock,
+    without the facts of tick 0, and "Greg starts with the robot's model" (at start) failed. An
+    upstream whose liveliness token is seen is waited for until its first ack, or one deadline."""
+    now = [100.0]
+    monkeypatch.setattr(service_mod.time, "monotonic", lambda: now[0])
+    p = Pipeline()
+    p.bm_gate._on_alive(SA, True)  # (the real bus's liveliness subscriber)
+    p.bm_gate._on_alive("sim", True)  # not an upstream of BM: ignored
+    p.sim.publish("clock", clock(0), source_tick=0)
+    assert p.fired[BM] == []  # waits for SA's first ack
+    p.sa_tick(0)
+    assert p.fired[BM] == [0] and p.facts_seen == [0] and p.beliefs() == [(0.0, 0)]
+    # a started upstream that never acks costs one deadline, not one per tick
+    q = Pipeline()
+    q.bm_gate._on_alive(SA, True)
+    q.sim.publish("clock", clock(0), source_tick=0)
+    assert q.fired[BM] == []
+    q.bm_gate.expire(0)
+    q.sim.publish("clock", clock(1), source_tick=1)
+    assert q.fired[BM] == [0, 1]
+    # and one whose token went is not waited for
+    r = Pipeline()
+    r.bm_gate._on_alive(SA, True)
+    r.bm_gate._on_alive(SA, False)
+    r.sim.publish("clock", clock(0), source_tick=0)
+    assert r.fired[BM] == [0]

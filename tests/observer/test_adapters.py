@@ -186,3 +186,35 @@ def test_a_clock_going_back_within_a_run_deletes_nothing_and_a_restart_continues
     assert bm.db.tick() == 3 and not (tmp_path / "beliefs-sally_anne.1.sqlite").exists()
     sa.terminate()
     bm.terminate()
+
+
+def test_in_real_time_the_first_facts_after_their_tick_was_handled_are_observed_as_of_that_tick(tmp_path):
+    """``hri up``: belief management can handle tick 0 (its deadline, the next clock) before the facts
+    of tick 0 arrive; its models at t = 0 were then empty and "Sally starts with the robot's model"
+    could not hold at start. The run's first facts are observed at once, as of the tick handled."""
+    net = FakeNetwork()
+    settings = load(data_dir=tmp_path, scenario="sally_anne")
+    sa, bm = SituationAssessmentService(settings), BeliefManagementService(settings)
+    sa_bus, bm_bus = FakeBus("situation_assessment", network=net), FakeBus("belief_management", network=net)
+    sa.setup(sa_bus)
+    bm.setup(bm_bus)
+    sim = FakeBus("sim", network=net)
+
+    def sally(stamp):
+        return [m for m in net.messages("beliefs/{agent}") if m.agent == "sally" and m.header.stamp == stamp]
+
+    c0 = Clock(tick=0, time=0.0, dt=0.05, mode="realtime", run_id="r")
+    sim.publish("perception/entities", _sally_frame(0), stamp=0.0)
+    bm.on_tick(c0)  # before situation assessment's facts of tick 0
+    assert [m.facts for m in sally(0.0)] == [[]]
+    sa.on_tick(c0)  # its facts arrive
+    first = sally(0.0)[-1]
+    assert ("ball", "isAt") in {(f.subject, f.predicate) for f in first.facts}
+    n = len(net.messages("beliefs/{agent}"))
+    c1 = Clock(tick=1, time=0.05, dt=0.05, mode="realtime", run_id="r")
+    sim.publish("perception/entities", _sally_frame(1), stamp=0.05)
+    bm.on_tick(c1)
+    sa.on_tick(c1)  # later facts that come after their tick wait for the next tick, as before
+    assert len(net.messages("beliefs/{agent}")) == n + 3
+    sa.terminate()
+    bm.terminate()
