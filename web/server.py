@@ -46,7 +46,7 @@ class WebServer:
         self.port = sock.getsockname()[1]
         self._sock = sock
         config = uvicorn.Config(self.app, log_config=None, access_log=False, lifespan="off",
-                                ws_ping_interval=20.0, timeout_graceful_shutdown=2)
+                                ws_ping_interval=20.0, timeout_graceful_shutdown=1)
         self._server = uvicorn.Server(config)
         self._thread = threading.Thread(target=self._server.run, kwargs={"sockets": [sock]},
                                         name="web-uvicorn", daemon=True)
@@ -59,14 +59,29 @@ class WebServer:
         log.info("tablet at %s/tablet, dashboard at %s/dashboard", self.url, self.url)
         return self
 
-    def stop(self) -> None:
-        if self._server is not None:
-            self._server.should_exit = True
-        if self._thread is not None:
-            self._thread.join(timeout=5)
+    def stop(self, timeout: float = 2.0) -> bool:
+        """Stop serving within ``timeout`` seconds: half of it for the open connections to close
+        (uvicorn's graceful shutdown; a browser that does not read its WebSocket never closes),
+        then uvicorn is told to exit at once and gets the rest. A server thread still running then
+        (a request stuck in the thread pool) is left to the process's exit (a daemon thread):
+        the service's stop deadline must not be spent here. Returns True if the thread ended."""
+        srv, thread = self._server, self._thread
+        if srv is not None:
+            srv.config.timeout_graceful_shutdown = max(0.1, timeout / 2)
+            srv.should_exit = True
+        ended = True
+        if thread is not None:
+            thread.join(timeout / 2 + 0.2)
+            if thread.is_alive() and srv is not None:
+                srv.force_exit = True
+                thread.join(max(0.0, timeout / 2 - 0.2))
+            ended = not thread.is_alive()
+            if not ended:
+                log.warning("uvicorn still running %.1f s after the stop; left to the process exit", timeout)
         if self._sock is not None:
             self._sock.close()
         self._server = self._thread = self._sock = None
+        return ended
 
     def __enter__(self) -> "WebServer":
         return self.start()

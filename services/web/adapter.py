@@ -50,9 +50,31 @@ class WebService(Service):
         self.bridge.handle(where.template, where.params, msg)
 
     def terminate(self) -> None:
+        """Stop the HTTP server within :func:`stop_budget` seconds."""
         if self.server is not None:
-            self.server.stop()
+            self.server.stop(stop_budget())
             self.server = None
+
+
+STOP_SHARE = 0.25
+"""The share of the service's stop deadline (``HRI_STOP_DEADLINE``, :data:`hri.service.STOP_DEADLINE`)
+the HTTP server's stop may take: the input's drain, the bus's close and the process's exit need
+the rest, and a forced exit (code 70) is a bug."""
+STOP_MAX = 2.0
+"""Seconds the HTTP server's stop takes at most (uvicorn waited 2 s for the connections to close,
+then up to 5 s for its thread: about 7 s with a browser connected)."""
+
+
+def stop_budget() -> float:
+    import os
+
+    from hri.service import STOP_DEADLINE
+
+    try:
+        deadline = float(os.environ.get("HRI_STOP_DEADLINE", STOP_DEADLINE))
+    except ValueError:
+        deadline = STOP_DEADLINE
+    return min(STOP_MAX, STOP_SHARE * deadline)
 
 
 SERVICE = WebService

@@ -89,6 +89,7 @@ def _serve(name: str, tmp_path: Path, env_extra: dict[str, str]) -> tuple[subpro
     p = subprocess.Popen([sys.executable, "-m", "hri.cli", "service", name], env=env, cwd=ROOT,
                          stdout=open(log, "wb"), stderr=subprocess.STDOUT, start_new_session=True)
     p.router = router  # type: ignore[attr-defined]
+    p.settings = s  # type: ignore[attr-defined]
     return p, log
 
 
@@ -176,3 +177,73 @@ def test_the_stop_deadline_ends_a_shutdown_that_blocks(tmp_path):
     assert code == EXIT_FORCED, text
     assert 1.0 <= took <= LIMIT, took
     assert "forced exit" in text and "in terminate" in text, text
+
+
+def _stuck_websocket(port: int):
+    """A WebSocket client that completes the handshake and then never reads nor answers a close
+    (a browser tab frozen in the background): uvicorn's graceful shutdown waits for it."""
+    import base64
+    import os
+    import socket
+
+    so = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+    so.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+    so.connect(("127.0.0.1", port))
+    key = base64.b64encode(os.urandom(16)).decode()
+    so.sendall(f"GET /ws HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+               f"Sec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n".encode())
+    return so
+
+
+@pytest.mark.timeout(120)
+def test_the_web_service_stops_within_its_deadline_with_a_browser_that_does_not_close(tmp_path):
+    """The web service gave uvicorn 2 s for the connections to close, then joined its thread for up
+    to 5 s: with a connected client that does not read while the bus streams to it (its close
+    cannot even be sent), 2 s or more, so a stop deadline as short forced the exit (code 70). Its
+    stop now takes a share of ``HRI_STOP_DEADLINE``: with a deadline of 2 s it exits with code 0."""
+    import re
+    import threading
+
+    from hri.transport import connect
+    from schemas import Clock, FactFrame
+    from schemas.facts import Fact
+
+    p, log = _serve("web", tmp_path, {"HRI_STOP_DEADLINE": "2"})
+    clients = []
+    bus = None
+    streaming = threading.Event()
+
+    def stream() -> None:  # what the dashboard shows: facts and clocks, 50 per second
+        facts = [Fact(subject=f"o{i}", predicate="isOn", value="table", model="robot") for i in range(300)]
+        t = 0
+        while not streaming.is_set():
+            bus.publish("world/facts", FactFrame(tick=t, facts=facts), stamp=t * 0.05)
+            bus.publish("clock", Clock(tick=t, time=t * 0.05, dt=0.05), stamp=t * 0.05)
+            t += 1
+            streaming.wait(0.02)
+
+    try:
+        deadline = time.monotonic() + 60
+        while "web up" not in log.read_text(errors="replace"):
+            assert p.poll() is None and time.monotonic() < deadline, log.read_text()
+            time.sleep(0.05)
+        port = int(re.search(r"127\.0\.0\.1:(\d+)/tablet", log.read_text()).group(1))
+        clients = [_stuck_websocket(port) for _ in range(3)]
+        while log.read_text(errors="replace").count("connection open") < 3:
+            assert p.poll() is None and time.monotonic() < deadline, log.read_text()
+            time.sleep(0.05)
+        bus = connect("sim", p.settings)
+        threading.Thread(target=stream, daemon=True).start()
+        time.sleep(3.0)  # the clients' buffers fill up
+        p.send_signal(signal.SIGTERM)
+        code = p.wait(timeout=30)
+    finally:
+        streaming.set()
+        for c in clients:
+            c.close()
+        if bus is not None:
+            bus.close()
+        _end(p)
+    text = log.read_text(errors="replace")
+    assert code != EXIT_FORCED, "the stop deadline forced the exit: " + text[-2000:]
+    assert code == 0 and "web down (shutdown" in text, text[-2000:]
