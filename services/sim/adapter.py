@@ -22,8 +22,12 @@ Thesis 3.3 and 5.2.2.1: the simulator stands in for the robot, the humans and pe
   that does not come back in time is dropped like a late one.
 * Every clock carries the run id (``HRI_RUN_ID``, else one made at start from the scenario, the
   UTC time and the process id): a restarted simulator is a new run.
-* Real time (``hri up``): ticks are paced by the wall clock and nobody is waited for; after the
-  scenario ends the simulation keeps ticking with idle humans.
+* Real time (``hri up``): ticks are paced by the wall clock and nobody is waited for, except at
+  tick 0: the acks of tick 0 of the participants alive then (at most :data:`START_WAIT` s), so that
+  the state at t = 0 everywhere comes from the perception of t = 0, and the pacing starts after
+  it (each later tick has one period for the same-tick pipeline; tick 0 also carries every
+  service's first-message costs). After the scenario ends the simulation keeps ticking with idle
+  humans.
 
 Seed: ``HRI_SEED`` when non-zero, else the scenario's ``seed``. Rate: ``HRI_SIM_RATE_HZ``, else
 the scenario's ``rate_hz`` (default 20 Hz of simulated time).
@@ -49,6 +53,9 @@ log = logging.getLogger("sim")
 
 RESYNC_RETRY = 5.0
 """Wall seconds between two resyncs of one tick while a participant has not acked it."""
+START_WAIT = 5.0
+"""Real time: wall seconds tick 0 waits at most for the acks of the participants alive then; a
+participant that is alive and has not acked tick 0 by then is late (logged), and real time starts."""
 REJOIN_SETTLE = 0.2
 """Wall seconds between seeing a participant's token again and re-sending the tick (its
 declarations reach the router before its token; this only covers routers that reorder them)."""
@@ -157,6 +164,9 @@ class SimService(Service):
                     if out.finished:
                         break
                 else:
+                    if out.tick == 0:
+                        self._first_tick(out)
+                        start = time.monotonic()  # tick 1 is due one period from now
                     due = start + (out.tick + 1) * self.sim.dt
                     delay = due - time.monotonic()
                     if delay > 0:
@@ -169,6 +179,16 @@ class SimService(Service):
             self.bus.diagnose(f"sim loop failed: {exc}", severity=Severity.ERROR)
             if self.settings.time_mode == "lockstep":
                 os.kill(os.getpid(), signal.SIGTERM)
+
+    def _first_tick(self, out: TickOutput) -> None:
+        """Real time: wait (at most :data:`START_WAIT` s) until the participants alive now acked tick 0."""
+        names = self._participants() & self.bus.alive_services(timeout=0.5)
+        t0 = time.monotonic()
+        late = self.barrier.wait(out.tick, names, START_WAIT, self._stop)
+        if late:
+            log.warning("real time starts without the ack of tick 0 of %s (%.1f s)", ", ".join(sorted(late)), START_WAIT)
+        else:
+            log.info("tick 0 acked by %d participant(s) in %.2f s; real time starts", len(names), time.monotonic() - t0)
 
     def _wait_acks(self, out: TickOutput, parts: set[str]) -> set[str]:
         """The barrier of one tick, with the rejoin protocol; returns the participants to drop.

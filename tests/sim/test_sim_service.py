@@ -160,3 +160,23 @@ def test_realtime_mode_paces_and_keeps_ticking_after_the_end(router, bus_of, tmp
     rate = (last.tick - first.tick) / (probe.arrivals[-1] - probe.arrivals[0])
     assert 20 * 0.7 <= rate <= 20 * 1.3, f"{rate:.1f} Hz over {last.tick - first.tick} ticks"
     assert (last.time - first.time) / (probe.arrivals[-1] - probe.arrivals[0]) == pytest.approx(1.0, rel=0.3)
+
+
+def test_realtime_tick_0_waits_for_the_acks_of_the_participants_alive(router, bus_of, tmp_path):
+    """Real time starts once tick 0 is acked by the participants alive then: under ``hri up`` belief
+    management's first tick could come before situation assessment's facts of tick 0 (the state at
+    t = 0 was empty). Later ticks are paced by the wall clock and wait for nobody."""
+    probe = Probe(bus_of("probe"), auto_ack=False)
+    proc = router.service("sim", env={"HRI_SCENARIO": scenario(tmp_path, duration=0.5), "HRI_TIME_MODE": "realtime",
+                                      "HRI_PARTICIPANTS": "probe", "HRI_SIM_WAIT_FOR": "probe"})
+    deadline = time.monotonic() + 60
+    while not probe.clocks:
+        assert time.monotonic() < deadline and proc.popen.poll() is None, proc.output()
+        time.sleep(0.02)
+    time.sleep(1.0)  # 20 ticks of real time: none comes before the ack of tick 0
+    assert [c.tick for c in probe.clocks] == [0], proc.output()
+    probe.ack(0)
+    while max(c.tick for c in probe.clocks) < 20:  # and then nobody is waited for
+        assert time.monotonic() < deadline, proc.output()
+        time.sleep(0.02)
+    assert "tick 0 acked by 1 participant(s)" in proc.output()
