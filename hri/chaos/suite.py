@@ -179,7 +179,7 @@ CASES = (
 )
 """Every case ``hri chaos`` runs by default (``hri chaos --list``)."""
 
-CI_CASES = ("kill:belief_management", "router", "stall:long")
+CI_CASES = ("kill:belief_management", "kill:situation_assessment", "router", "stall:long")
 """The few cases the slow pytest suite runs (tests/reliability/test_chaos.py)."""
 
 
