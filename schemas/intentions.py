@@ -20,6 +20,14 @@ class IntentionEstimate(Message):
     most_likely_action: str | None = None
     intention_selected: bool = Field(default=False, description="Above threshold delta_1 (4.2.4).")
     action_selected: bool = Field(default=False, description="Above threshold delta_2 (4.2.4).")
+    expected_lengths: dict[str, float] = Field(
+        default_factory=dict,
+        description="Each intention's expected length (s, 9.7.1): a plan intention's is expectedCost of its MAMDP "
+                    "from the current state, a domain intention's is declared (Intention.expected_length); "
+                    "absent when unknown.")
+    completed: list[str] = Field(
+        default_factory=list,
+        description="Plan intentions whose MAMDP is in a goal state in the belief the graph was built on (9.7.1).")
 
 
 class DivergentBeliefWarning(Message):

@@ -108,6 +108,21 @@ class MamdpInterface:
                 return stack
         return None
 
+    @staticmethod
+    def _check_present(planner: MamdpPlanner, state, agents: list[str]) -> None:
+        """An agent of the request away from the models' locations (Greg at the counter for his drink,
+        9.7.1): the models have no state for that, and the policy is not asked (``bad_request``, with
+        where he is). The plan manager keeps the plan it executes and asks again when he is back."""
+        space = planner.hierarchy.space(planner.top_slots(agents))
+        for v in space.variables:
+            agent, attribute = v.real
+            if agent in agents and attribute == "isAt" and (x := state.get(v.real)) is not None \
+                    and str(x) not in v.by_real:
+                raise RequestError(PlanErrorKind.BAD_REQUEST,
+                                   f"{agent} is at {x}, away from the locations of the models "
+                                   f"({', '.join(sorted(v.domain))}): the policy is not asked while "
+                                   f"{agent} is away")
+
     def plan(self, request: PlanRequest, domain) -> SharedPlan:
         """Answer ``request`` on ``domain`` (a :class:`schemas.domain.Domain`); raises :class:`RequestError`."""
         t0 = time.perf_counter()
@@ -122,6 +137,7 @@ class MamdpInterface:
             raise RequestError(PlanErrorKind.BAD_REQUEST,
                                f"agents {unknown} are not agents of {library.source} ({library.agents})")
         state = real_state(request, library.aliases)
+        self._check_present(planner, state, list(request.agents))
         h = planner.hierarchy
         h.deadline = time.thread_time() + request.budget.max_seconds
         try:

@@ -70,6 +70,8 @@ class GoalManager:
     def on_estimate(self, e: IntentionEstimate) -> list[Message]:
         st = self.humans.setdefault(e.human, HelpState())
         current = e.most_likely_intention if e.intention_selected else None
+        if current is not None and current not in self.domain.intentions:
+            current = None  # a plan intention (9.7.1, a MAMDP model instance) is the shared plan itself: no help goal
         out: list[Message] = []
         if current != st.intention:
             if st.goal_id is not None and current is not None:

@@ -14,6 +14,12 @@ evaluated with the robot's part of that plan done on the objects it has begun ac
 relations (``isReachableBy:greg``), the applicable actions are found in his belief model plus the
 pairwise facts of ``world/facts`` (as the planner does, 8.3).
 
+While a multi-agent MDP plan runs (``SharedPlan.planner == 'mamdp'``), each of its model instances
+(the plan's HTN tree) is a *plan intention* of the graph of each human with a stream in it, beside
+the domain's own intentions, with the context *have a shared plan* observed true (9.7.1): the
+hierarchy is built here, in a background thread, from the domain's model file
+(:mod:`.plan_intentions`).
+
 Outputs, each tick (``on_tick``): ``intentions/{human}`` for every present monitored human,
 ``actions/detected`` when an action is detected, ``intentions/{human}/warnings`` for a new
 divergent belief (never the same warning twice).
@@ -60,6 +66,10 @@ class IntentionRecognitionService(Service):
         self.contexts: dict[str, object] = {}
         self.received = 0
         self.loaded = None
+        self.plan_models = None
+        """The domain's multi-agent MDP hierarchy, built at the first MAMDP plan (plan intentions, 9.7.1)."""
+        self.background_models = True
+        """Build it in a background thread (tests may set False to build it in the handler)."""
 
     def setup(self, bus) -> None:
         super().setup(bus)
@@ -142,6 +152,25 @@ class IntentionRecognitionService(Service):
                                     for n in s.nodes)
             r.set_shared_plan(active and mine and (not helped or his_done))
             r.set_help(self._robot_part(msg) if active and helped else {})
+        self._plan_intentions(msg, active)
+
+    def _plan_intentions(self, plan, active: bool) -> None:
+        """A multi-agent MDP plan (``planner == 'mamdp'``): its model instances become plan intentions of
+        the graph of each human with a stream in it (9.7.1, :mod:`.plan_intentions`)."""
+        from .plan_intentions import PlanModels
+
+        mamdp = active and plan.planner == "mamdp" and plan.htn is not None and self.loaded is not None
+        if mamdp and self.plan_models is None:
+            self.plan_models = PlanModels(self.loaded.domain.name, background=self.background_models)
+        if self.plan_models is not None:
+            robot = self.loaded.scenario.agents.robot.id
+            state = next((r.beliefs.get(robot) or r.beliefs.get(h) for h, r in self.recognizers.items()
+                          if r.beliefs.get(robot) or r.beliefs.get(h)), None)
+            tasks = [g.task for g in self.loaded.domain.goals.values() if g.task]
+            self.plan_models.set_plan(plan if mamdp else None, tasks, state)
+        for human, r in self.recognizers.items():
+            mine = any(s.agent == human and s.nodes for s in plan.streams)
+            r.set_plan_models(self.plan_models if mamdp and mine else None)
 
     def _robot_part(self, plan) -> dict[tuple[str, str], object]:
         """What the robot's part of a help plan does to the objects it has begun acting on: the effects of

@@ -32,6 +32,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from reasoning import logic
+from reasoning.mamdp.engagement import HAVE_A_SHARED_PLAN
 from schemas.actions import DetectedAction, Triple
 from schemas.domain import Domain
 from schemas.facts import Divergence
@@ -42,6 +43,8 @@ from .entities import GroundedAction, applicable
 from .graph import ActionNode, GraphError, IntentionGraph, contexts_of, intention_nodes
 from .mdp import MDPCache
 from .observations import PART, PoseTracker, observation_kinds
+from .plan_intentions import CONTEXT as PLAN_CONTEXT
+from .plan_intentions import plan_node
 
 log = logging.getLogger("intention_recognition")
 
@@ -128,6 +131,9 @@ class HumanRecognizer:
         self.with_intentions = self.use_intentions
         """Whether the graph has intention nodes outside a shared plan (the scenario's setting)."""
         self.in_plan = False
+        self.plan_models = None
+        """:class:`~.plan_intentions.PlanModels` while a multi-agent MDP plan with a stream for him runs
+        (9.7.1): its model instances are plan intentions of his graph (:meth:`set_plan_models`)."""
         self.help: dict[tuple[str, str], object] = {}
         self.perception: dict[tuple[str, str], object] = {}
         self.uses_perception = any(
@@ -203,6 +209,28 @@ class HumanRecognizer:
         self.in_plan = active
         self.use_intentions = self.with_intentions and not active
 
+    def set_plan_models(self, models) -> None:
+        """A multi-agent MDP plan runs with a stream for him (``None``: none). Its model instances become
+        *plan intentions* of his graph beside the domain's own intentions, with the context *have a
+        shared plan* observed true (9.7.1; :mod:`.plan_intentions`). This replaces the actions-only
+        graph of :meth:`set_shared_plan` once the models are solved."""
+        self.plan_models = models
+
+    def _plan_intentions(self) -> list[str]:
+        m = self.plan_models
+        return list(m.names) if self.in_plan and m is not None and m.ready else []
+
+    def _lengths(self, domain_ints, state) -> dict:
+        """The estimate's expected lengths and completed plan intentions (9.7.1): the domain's declared
+        lengths of the intentions in the graph; with ``state`` (a MAMDP plan runs), the plan
+        intentions' ``expectedCost`` from it and those whose model is at a goal."""
+        lengths = {n.name: self.domain.intentions[n.name].expected_length for n in domain_ints
+                   if n.name in self.domain.intentions and self.domain.intentions[n.name].expected_length}
+        if state is None:
+            return dict(expected_lengths=lengths) if lengths else {}
+        plan, done = self.plan_models.progress(state, self.human)
+        return dict(expected_lengths={**lengths, **plan}, completed=done)
+
     def set_help(self, effects: Mapping[tuple[str, str], object]) -> None:
         """What the robot does for him (4.3.2): the effects of the robot's part of a help goal's plan.
 
@@ -249,17 +277,28 @@ class HumanRecognizer:
         if not acts:
             return StepResult(estimate)
         dists = {}
-        if self.use_intentions:
-            ids = [a.id for a in acts]
+        ids = [a.id for a in acts]
+        plan_names = self._plan_intentions()
+        # During a MAMDP plan (9.7.1) the domain's own intentions stay beside the plan intentions.
+        domain_ints = self.int_nodes if (self.use_intentions or (plan_names and self.with_intentions)) else []
+        if domain_ints:
             mdp_state = {**state, **self.help} if self.help else state
-            for node in self.int_nodes:
+            for node in domain_ints:
                 dists[node.name] = self.mdps.get(self.domain, node.name, self.human, self.entities).action_distribution(mdp_state, ids)
-        key = (tuple(a.id for a in acts),
+        int_nodes = list(domain_ints)
+        ctx_nodes = self.ctx_nodes
+        if plan_names:
+            dists.update(self.plan_models.distributions(state, self.human, ids))
+            int_nodes += [plan_node(n, len(plan_names)) for n in plan_names if n not in self.domain.intentions]
+            ctx_nodes = {**self.ctx_nodes, HAVE_A_SHARED_PLAN: PLAN_CONTEXT}
+            ctx[HAVE_A_SHARED_PLAN] = True
+            estimate = estimate.model_copy(update=dict(contexts=dict(ctx)))
+        key = (tuple(ids),
                tuple(sorted((k, None if d is None else tuple(round(x, 12) for x in d.values())) for k, d in dists.items())),
-               self.use_intentions)
+               self.use_intentions, tuple(plan_names))
         if key != self.graph_key or self.graph is None:
             nodes = [ActionNode(a.id, observation_kinds(self.domain.actions[a.name])) for a in acts]
-            self.graph = IntentionGraph(self.ctx_nodes, self.int_nodes if self.use_intentions else [], nodes, dists,
+            self.graph = IntentionGraph(ctx_nodes, int_nodes, nodes, dists,
                                         toward_table=self.settings.toward_table,
                                         distance_table=self.settings.distance_table)
             self.graph_builds += 1
@@ -285,13 +324,15 @@ class HumanRecognizer:
                               s.action_delta2 if s.action_delta2 is not None else s.delta2)
         estimate = estimate.model_copy(update=dict(
             intentions=post.intentions, actions=post.actions, most_likely_intention=best_i,
-            most_likely_action=best_a, intention_selected=ok_i, action_selected=ok_a))
+            most_likely_action=best_a, intention_selected=ok_i, action_selected=ok_a,
+            **self._lengths(domain_ints, state if plan_names else None)))
         result = StepResult(estimate)
         by_id = {a.id: a for a in acts}
         detected = self._detect(by_id, best_a, ok_a, post.actions, now)
         if detected is not None:
             result.detected.append(detected)
-        if ok_i and ok_a and best_i is not None and best_a is not None and detected is None:
+        if ok_i and ok_a and best_i is not None and best_a is not None and detected is None \
+                and best_i in self.domain.intentions:  # (a plan intention has no single-agent MDP to search)
             result.warning = self._divergence(best_i, by_id[best_a], now)
         return result
 

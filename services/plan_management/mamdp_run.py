@@ -26,10 +26,18 @@ MAMDP (``plan_management.planner: mamdp``):
 The plan intentions of a plan are its MAMDP model instances: the ``HtnNode`` of each macro of the
 plan's tree (named by the macro's real name, e.g.
 ``greg.assemble.bracket1.surface1-robot.assemble.bracket2.surface2``) and the top model; a human's
-*task* is the innermost one over his current node. *Choice:* a plan intention is *completed* when
-every node under it in the plan succeeded (the most likely outcomes the horizon followed reached
-its sub-model's goal); the plan manager does not hold the models themselves (they live behind
-``planner/mamdp``).
+*task* is the innermost one over his current node. Intention recognition scores them in his graph
+(``services/intention_recognition/plan_intentions.py``) and reports, on ``intentions/{human}``, their
+posteriors, expected lengths and which are *completed* (his goal in the model reached, 9.7.1). The
+monitor reads his intention with :func:`reasoning.mamdp.engagement.grouped_intention`: the plan
+intentions together against each domain intention, then his part (his task, the models enclosing
+it, those inside it, those over his later nodes) against the others (the robot's alone). A new
+intention is his once it has stood out for the domain's shortest action (``MamdpRun._settle``); a
+detected action of his plan node makes it his task again. Without plan intentions on the estimate
+(recognition has no models yet) the estimate's own selection is read, and *completed* is every node
+under the task succeeded. A human's action outside his part that changes nothing the plan names is
+no deviation of a MAMDP plan (:meth:`MamdpRun.leaves_plan_alone`), and while he is momentarily
+interrupted his node's inactivity clock stops.
 """
 
 from __future__ import annotations
@@ -37,7 +45,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from reasoning.mamdp.engagement import Verdict, judge
+from reasoning.mamdp.engagement import TASK, Verdict, grouped_intention, judge
 from schemas.enums import Engagement, TaskState
 from schemas.intentions import IntentionEstimate
 from schemas.plans import HtnNode, SharedPlan
@@ -115,6 +123,11 @@ class HumanWatch:
     """What the monitor keeps per human."""
 
     estimate: IntentionEstimate | None = None
+    likely: str | None = None
+    """His last intention that stood out (``engagement.TASK`` for his task's plan intentions)."""
+    candidate: str | None = None
+    """An intention standing out since ``candidate_since``, not yet for long enough (``MamdpRun._settle``)."""
+    candidate_since: float = 0.0
     interrupted_since: float | None = None
     verdict: Verdict | None = None
 
@@ -140,6 +153,13 @@ class MamdpRun:
     def on_intentions(self, estimate: IntentionEstimate) -> None:
         self.watches.setdefault(estimate.human, HumanWatch()).estimate = estimate
 
+    def on_plan_action(self, human: str) -> None:
+        """A detected action of his that is his plan node (6.6.1): he is working on his task, whatever
+        intention stood out before (he is back from his drink)."""
+        w = self.watches.get(human)
+        if w is not None and self.active:
+            w.likely, w.candidate = TASK, None
+
     def excluded(self) -> set[str]:
         """Humans left out of the next plans: they abandoned the task (9.7.1)."""
         return set(self._excluded)
@@ -149,7 +169,7 @@ class MamdpRun:
         self._excluded.clear()
         self._mark = None
         for w in self.watches.values():
-            w.interrupted_since, w.verdict = None, None
+            w.interrupted_since, w.verdict, w.likely, w.candidate = None, None, None, None
 
     def goal_holds(self, request, state) -> bool:
         """The goal's facts (``GoalSpec.facts``, parameters substituted) hold in ``state``: a MAMDP goal is
@@ -195,13 +215,47 @@ class MamdpRun:
         return True
 
     # -- engagement (9.7.1) ---------------------------------------------------------------------------
+    def settle_time(self) -> float:
+        """Seconds a new intention must stand out before the monitor takes it as his (see :meth:`_settle`):
+        the duration of the domain's shortest action (a ``take``, 1 s, in the brackets domain)."""
+        durations = [a.duration for a in self.pm.domain.actions.values() if a.duration]
+        return min(durations) if durations else 0.0
+
+    def _settle(self, w: HumanWatch, standing_out: str | None, now: float) -> None:
+        """*Choice* (the thesis gives no rule): the intention that stands out becomes his once it has stood
+        out, without a break, for :meth:`settle_time`. A change of intention shows in a new action, and
+        an action lasts at least the domain's shortest duration; a posterior that flips for less than
+        that is the recognition hesitating between two actions (walking back from the counter toward the
+        table is also, for a moment, toward the shelf), not a new intention. Seen before this rule in
+        ``tests/intentions/test_engagement_bus.py``: the manual stood out for 0.35 s while Greg walked
+        back from his drink, and he was replanned out of the task."""
+        if standing_out is None or standing_out == w.likely:
+            w.candidate = None
+            return
+        if w.candidate != standing_out:
+            w.candidate, w.candidate_since = standing_out, now
+        if now - w.candidate_since >= self.settle_time() - 1e-9:
+            w.likely, w.candidate = standing_out, None
+
+    @staticmethod
+    def leaves_plan_alone(ex: PlanExecution, action) -> bool:
+        """A human's action outside his part that changes nothing the plan's remaining nodes name (he walks
+        to the counter, takes the bottle, reads the manual): not a deviation of a MAMDP plan. Whether he
+        left his task is the engagement monitor's call (9.7.1: interrupted, abandoned), and a state the
+        policy can represent is the policy's (re-queried). An action on what a remaining node names
+        (Greg cleans the robot's surface) stays a deviation (6.6.1)."""
+        touched = {str(p.subject) for p in action.postconditions if p.subject != action.agent}
+        named = {str(v) for a in ex.streams for r in ex.remaining(a) for v in r.node.parameters.values()}
+        return not touched & named
+
     def monitor(self, g: "GoalRun", now: float) -> tuple[str, str] | None:
         """Set each monitored human node's engagement; an error as (human, why), else None."""
         ex = g.execution
         if ex is None or not self.active:
             return None
         s = self.pm.settings
-        lengths = {name: i.expected_length for name, i in self.pm.domain.intentions.items()}
+        rec = self.pm.domain.recognition
+        declared = {name: i.expected_length for name, i in self.pm.domain.intentions.items()}
         over, names = intention_tree(ex.plan)
         error: tuple[str, str] | None = None
         for run in ex.monitored():
@@ -209,11 +263,30 @@ class MamdpRun:
             w = self.watches.setdefault(human, HumanWatch())
             tasks = over.get(run.id) or names[:1]
             task = tasks[0] if tasks else ex.plan.plan_id
-            completed = all(ex.nodes[n].state is TaskState.SUCCEEDED for n, ts in over.items() if task in ts)
             est = w.estimate
-            likely = est.most_likely_intention if est is not None and est.intention_selected else None
-            if likely in tasks:
-                likely = task  # an enclosing plan intention of his own task is his task too
+            lengths = dict(declared)
+            if est is not None and task in est.intentions:  # intention recognition scores the plan intentions
+                completed = task in est.completed
+                lengths.update(est.expected_lengths)
+            else:
+                completed = all(ex.nodes[n].state is TaskState.SUCCEEDED for n, ts in over.items() if task in ts)
+            inner = {t for ts in over.values() if task in ts for t in ts[:ts.index(task)]}
+            # his part: a plan intention enclosing his task or inside it, or over a later node of his, is his
+            # task too; another task of the shared goal is one over none of his nodes (the robot's alone)
+            his = {t for nid, ts in over.items() if nid in ex.nodes and human in ex.nodes[nid].node.agents for t in ts}
+            mine = set(tasks) | inner | his
+            if est is not None and any(n in est.intentions for n in names):
+                # a plan intention the estimate has and this plan's tree has not (recognition read a revision
+                # before or after this one) is not taken for another task
+                mine |= {k for k in est.intentions if k not in self.pm.domain.intentions and k not in names}
+                best, ok = grouped_intention(est.intentions, mine, set(names), rec.delta1, rec.delta2)
+                self._settle(w, best if ok else None, now)
+                # nothing stands out (4.2.4): his intention is the last one that did (at first, his task)
+                likely = task if w.likely in (None, TASK) or w.likely in mine else w.likely
+            else:  # no plan intention scored (intention recognition without the models): its own selection
+                likely = est.most_likely_intention if est is not None and est.intention_selected else None
+                if likely in mine:
+                    likely = task
             short = likely is not None and likely not in names and (lengths.get(likely) or float("inf")) <= s.short_intention
             if short:
                 if w.interrupted_since is None:

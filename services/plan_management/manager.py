@@ -48,7 +48,7 @@ from reasoning.guide.goal import GUIDE_GOAL
 from reasoning.htn.interface import goal_holds
 from schemas.actions import DetectedAction
 from schemas.domain import Domain, PlanManagementSettings
-from schemas.enums import GoalState, Modality, PlanErrorKind, PlanState, TaskState, UiCommandKind
+from schemas.enums import Engagement, GoalState, Modality, PlanErrorKind, PlanState, TaskState, UiCommandKind
 from schemas.facts import BeliefModel, FactFrame
 from schemas.goals import GoalRequest, GoalStatus
 from schemas.intentions import IntentionEstimate
@@ -224,9 +224,12 @@ class PlanManager:
     def step(self, now: float) -> Outputs:
         """Handle what arrived since the last step, in order, then the timers; return what to publish."""
         out = Outputs()
-        if self._last_step is not None and now > self._last_step and self.paused and self.goal and self.goal.execution:
+        if self._last_step is not None and now > self._last_step and self.goal and self.goal.execution:
             for run in self.goal.execution.monitored():
-                run.paused_for += now - self._last_step
+                # the tablet's pause, and a momentary interruption (9.7.1: tolerated up to the allowed time,
+                # which the monitor checks), are not inactivity
+                if self.paused or run.engagement is Engagement.INTERRUPTED:
+                    run.paused_for += now - self._last_step
         self.now = max(self.now, now)
         self._last_step = now
         events, self._events = self._events, []
@@ -423,9 +426,12 @@ class PlanManager:
             g.progress = True
             g.asked.pop(action.agent, None)
             self._dirty = True
+            self.mamdp.on_plan_action(action.agent)
             return
         if j.verdict is not Verdict.DEVIATION:
             return
+        if self.mamdp.active and self.mamdp.leaves_plan_alone(ex, action):
+            return  # 9.7.1: whether he left his task is the engagement monitor's call (a drink, a long intention)
         resp = respond(self.behaviour, j, needed_by(ex, self.robot, self.domain, self.entities))
         expected = f"; expected {self._call(j.node)}" if j.node is not None else ""
         reason = f"{action.agent} did {action.action}({', '.join(action.parameters.values())}){expected}"

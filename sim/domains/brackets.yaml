@@ -31,6 +31,8 @@ types:
   vessel: item
   glass: vessel
   bottle: vessel
+  shelf: surface
+  manual: item
 
 attributes:
   isAt:
@@ -50,6 +52,17 @@ attributes:
   pose:
     observability: fully_observable
     geometric: true
+  # Greg's drink (9.7.1) and his long unrelated intention, as in household.yaml.
+  capacity:
+    observability: partially_observable
+    rule: {kind: container_open}
+    values: [0, 1]
+    phrases: {"0": "the {subject} {is} empty", "1": "the {subject} {is} full"}
+  hasDrunk:
+    observability: fully_observable
+    values: [true, false]
+  isReading:
+    observability: fully_observable
 
 actions:
   move:
@@ -131,17 +144,70 @@ actions:
       - [$object, isAt, $receiver]
     phrase: give {object} to {receiver}
 
+  # Greg's drink of 9.7.1 (as in household.yaml: a bottle fills the glass, one drinks from it) and
+  # his long unrelated intention (reading the manual on the shelf). None of them is in the MAMDP
+  # models: the plan's intentions give them no weight (docs/mamdp.md, 9.7.1).
+  fill:
+    parameters: {agent: human, container: glass, source: bottle}
+    target: $container
+    observation: approach_leave
+    cost: 2.0
+    duration: 2.0
+    preconditions:
+      - [$source, isAt, $agent]
+      - [$source, capacity, 1]
+      - [$agent, isAt, $place]
+      - [$container, isAt, $place]
+    postconditions:
+      - [$container, capacity, 1]
+      - [$source, capacity, 0]      # a bottle holds one glass of water (4.4.1)
+    phrase: fill {container}
+  drink:
+    parameters: {agent: human, container: glass}
+    target: $container
+    observation: hand
+    cost: 2.0
+    duration: 2.0
+    preconditions:
+      - [$agent, isAt, $place]
+      - [$container, isAt, $place]
+      - [$container, capacity, 1]
+    postconditions:
+      - [$container, capacity, 0]
+      - [$agent, hasDrunk, true]
+    phrase: drink from {container}
+  read:
+    parameters: {agent: human, book: manual}
+    target: $book
+    observation: hand
+    cost: 1.0
+    duration: 1.0
+    preconditions:
+      - [$book, isAt, $agent]
+    postconditions:
+      - [$agent, isReading, $book]
+    phrase: read {book}
+
 contexts: {}
 
 # The domain's own intentions, with their expected lengths (9.7.1, seconds; the thesis gives no
-# figures). drink_water is Greg's short drink of 9.7.1; this domain has no drink action yet, so
-# intention recognition finds no way to its goal here (posterior 0) until one is added.
+# figures). drink_water is Greg's short drink of 9.7.1 (walk to the counter, take the bottle, fill
+# the glass, drink: about 20 s); read_manual is a long unrelated intention (15 minutes).
 intentions:
   drink_water:
     goal:
       - [$human, hasDrunk, true]
+    final_action: drink
     expected_length: 20.0
+    relevant: [isAt, capacity]
     description: Greg stops for a drink of water (9.7.1), shorter than the allowed interruption.
+  read_manual:
+    goal:
+      - [$human, isReading, manual]
+    final_action: read
+    expected_length: 900.0
+    relevant: [isAt, isReading]
+    description: Greg goes to read the manual on the shelf, a long intention unrelated to the task (9.7.1).
 
 goals:
   assemble_brackets:
@@ -151,6 +217,14 @@ goals:
       - [surface1, status, completed]
       - [surface2, status, completed]
       - [surface3, status, completed]
+
+# Intention inference (4.2.2-4.2.4), as household.yaml; max_states keeps the domain intentions'
+# MDPs small (they see the brackets and the glue, which Greg can also take).
+recognition:
+  discount: 0.4
+  delta1: 0.5
+  delta2: 0.25
+  max_states: 4000
 
 # Task monitoring (9.7.1; the thesis gives no figures): an intention expected to take at most
 # 60 s (a drink of water) is a momentary interruption, tolerated for 90 s; a longer one is an

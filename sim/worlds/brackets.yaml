@@ -3,7 +3,8 @@
 # (reasoning/mamdp/models/brackets.yaml) name a work surface by its location id (surface1 ..
 # surface3): the location's furniture (work_surface1 ..) carries its status (none, cleaned,
 # glued, completed). Greg's drink (a bottle and a glass on the counter, the DrinkWater intention
-# of 9.7.1) is away from the four locations of the task.
+# of 9.7.1) is away from the four locations of the task, and so is the shelf with the manual
+# (Greg's long unrelated intention), against the north wall behind the table.
 name: brackets
 rooms:
   - id: workshop
@@ -15,6 +16,7 @@ locations:
   - {id: surface2, position: [1.2, 4.8], radius: 0.9, furniture: work_surface2}
   - {id: surface3, position: [6.8, 1.2], radius: 0.9, furniture: work_surface3}
   - {id: counter, position: [6.8, 4.8], radius: 0.8, furniture: drinks_counter}
+  - {id: shelf, position: [4.0, 5.4], radius: 0.5, furniture: manual_shelf}
 furniture:
   - id: work_table
     type: table
@@ -49,6 +51,12 @@ furniture:
     position: [6.8, 5.2, 0.0]
     surface: true
     color: [0.7, 0.7, 0.7, 1]
+  - id: manual_shelf
+    type: shelf
+    shape: {kind: box, size: [0.8, 0.3, 1.2]}
+    position: [4.0, 5.85, 0.0]
+    surface: true
+    color: [0.5, 0.4, 0.3, 1]
 objects:
   - id: bracket1
     type: bracket
@@ -86,3 +94,8 @@ objects:
     opaque: true
     color: [0.1, 0.5, 0.9, 1]
     attributes: {capacity: 1}
+  - id: manual
+    type: manual
+    shape: {kind: box, size: [0.2, 0.15, 0.03]}
+    at: {on: manual_shelf, offset: [0.0, 0.0]}
+    color: [0.9, 0.2, 0.2, 1]

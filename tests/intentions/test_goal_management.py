@@ -44,6 +44,19 @@ def test_help_goal_after_a_stable_selection():
     assert gm.on_estimate(estimate("drink_water")) == []  # requested once
 
 
+def test_a_plan_intention_is_no_help_goal():
+    """During a MAMDP plan a plan intention (a model instance, 9.7.1) is the shared plan itself: no help
+    goal is made of it (it is not a domain intention); a drink after it still is one."""
+    d = domain()
+    gm = GoalManager(d)
+    plan = "robot.assemble.bracket1.surface1-greg.assemble.bracket2.surface2"
+    assert all(gm.on_estimate(estimate(plan)) == [] for _ in range(3 * d.recognition.help_after))
+    outs = []
+    for _ in range(d.recognition.help_after):
+        outs += gm.on_estimate(estimate("drink_water"))
+    assert [o.name for o in outs] == ["drink_water"]
+
+
 def test_unselected_estimates_do_not_make_goals():
     gm = GoalManager(domain())
     assert all(gm.on_estimate(estimate("drink_water", selected=False)) == [] for _ in range(20))

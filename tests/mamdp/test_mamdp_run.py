@@ -281,12 +281,14 @@ def test_another_plan_intention_is_an_error(server):
     w = Brackets(server, follow=False)
     w.goal()
     w.run(10, until=lambda w: w.pm.goal.execution is not None and greg_node(w) is not None)
-    plan = w.pm.goal.execution.plan
-    over, names = intention_tree(plan)
-    mine = over[greg_node(w).id]
-    other = next(n for n in names if n not in mine)
+    ex = w.pm.goal.execution
+    over, names = intention_tree(ex.plan)
+    his = {t for nid, ts in over.items() if "greg" in ex.nodes[nid].node.agents for t in ts}
+    other = next(n for n in names if n not in his)  # over none of his nodes: the robot's alone
     w.pm.on_intentions(estimate(other))
     w.tick()
+    assert not any(p.state is PlanState.REPLANNING for p in w.plans), "not before it has stood out for 1 s"
+    w.run(2)
     rep = [p for p in w.plans if p.state is PlanState.REPLANNING]
     assert rep and "another task of the shared goal" in rep[0].reason
 
@@ -396,3 +398,110 @@ def test_a_requery_goes_on_with_the_running_macros(server, full_planner):
     top = full_planner.solve(start_state(), ["robot", "greg"])
     assert iface._stack_for(("brackets", "gs", ("robot", "greg")), before3, top) is stack3
     assert iface._stack_for(("brackets", "other", ("robot", "greg")), before3, top) is None
+
+
+# -- the monitor with intention recognition's plan intentions (9.7.1) --------------------------------
+
+def plan_estimate(likely, names, *, completed=(), lengths=None, selected=True):
+    """An estimate as intention recognition sends it during a MAMDP plan: the plan intentions scored."""
+    ints = {n: 0.0 for n in names}
+    ints[likely] = 0.9
+    return IntentionEstimate(human="greg", belief_source="greg", intentions=ints, most_likely_intention=likely,
+                             intention_selected=selected, completed=list(completed),
+                             expected_lengths=dict(lengths or {}))
+
+
+def test_completed_is_the_task_model_at_a_goal_state(server):
+    """The estimate says the model of his task is in a goal state: completed, no error (9.7.1), though
+    his node is not detected yet."""
+    w = Brackets(server, follow=False)
+    w.goal()
+    w.run(10, until=lambda w: w.pm.goal.execution is not None and greg_node(w) is not None)
+    over, names = intention_tree(w.pm.goal.execution.plan)
+    task = over[greg_node(w).id][0]
+    w.pm.on_intentions(plan_estimate(task, names))
+    w.tick()
+    assert greg_node(w).engagement is Engagement.WORKING
+    w.pm.on_intentions(plan_estimate(task, names, completed=[task]))
+    w.tick()
+    assert greg_node(w).engagement is Engagement.COMPLETED
+    assert not any(p.state is PlanState.REPLANNING for p in w.plans)
+
+
+def test_a_plan_intention_inside_his_task_is_his_task(server):
+    """Inner plan intentions of his task and enclosing ones count as his task; only one beside it is
+    another task of the shared goal."""
+    w = Brackets(server, follow=False)
+    w.goal()
+    w.run(10, until=lambda w: w.pm.goal.execution is not None and greg_node(w) is not None)
+    over, names = intention_tree(w.pm.goal.execution.plan)
+    mine = over[greg_node(w).id]
+    w.pm.on_intentions(plan_estimate(names[0], names))   # the top model encloses every task
+    w.tick()
+    assert greg_node(w).engagement is Engagement.WORKING
+    if len(mine) >= 2:
+        inner = {t for ts in over.values() if mine[1] in ts for t in ts[:ts.index(mine[1])]}
+        assert mine[0] in inner
+
+
+def test_the_estimates_lengths_decide_short_or_long(server):
+    """A domain intention's expected length as intention recognition reports it: a drink declared long
+    there is an abandonment."""
+    w = Brackets(server, follow=False)
+    w.goal()
+    w.run(10, until=lambda w: w.pm.goal.execution is not None and greg_node(w) is not None)
+    over, names = intention_tree(w.pm.goal.execution.plan)
+    w.pm.on_intentions(plan_estimate("drink_water", names, lengths={"drink_water": 600.0}))
+    w.run(3)  # (it stands out for the domain's shortest action, 1 s, before it is his)
+    rep = [p for p in w.plans if p.state is PlanState.REPLANNING]
+    assert rep and "long (600 s > 60 s)" in rep[0].reason
+
+
+def test_an_interruption_is_not_inactivity_and_its_actions_no_deviation(server):
+    """While he is momentarily interrupted (under the allowed time) his node's inactivity clock stops,
+    and what he does that the plan does not name (walk to the counter, take the bottle) is no deviation;
+    back to work, the plan goes on without a replan."""
+    w = Brackets(server, follow=False, settings=dict(inactivity_timeout=3.0, allowed_interruption=60.0))
+    w.goal()
+    w.run(10, until=lambda w: w.pm.goal.execution is not None and greg_node(w) is not None)
+    over, names = intention_tree(w.pm.goal.execution.plan)
+    w.pm.on_intentions(plan_estimate("drink_water", names))
+    for what, params, post in [("move", {"agent": "greg", "location": "counter"}, ("greg", "isAt", "counter")),
+                               ("take", {"agent": "greg", "object": "bottle"}, ("bottle", "isAt", "greg"))]:
+        w.pm.on_action(DetectedAction(action_id=f"greg-{what}", agent="greg", action=what, parameters=params,
+                                      postconditions=[Triple(subject=post[0], predicate=post[1], value=post[2])]))
+        w.run(6)  # 3 s each: 6 s in all, twice the inactivity timeout
+    assert greg_node(w).engagement is Engagement.INTERRUPTED
+    assert not any(p.state is PlanState.REPLANNING for p in w.plans), [p.reason for p in w.plans]
+    w.pm.on_intentions(plan_estimate(names[0], names))
+    w.follow = True
+    out = w.run(600)
+    assert out is not None and out.goals[-1].state.value == "achieved"
+    assert not any(p.state is PlanState.REPLANNING for p in w.plans)
+
+
+def test_without_the_interruption_the_same_wait_is_inactivity(server):
+    """The control of the test above: the same 6 s without an interruption fails his node (8.5)."""
+    w = Brackets(server, follow=False, settings=dict(inactivity_timeout=3.0, allowed_interruption=60.0))
+    w.goal()
+    w.run(10, until=lambda w: w.pm.goal.execution is not None and greg_node(w) is not None)
+    w.run(12)
+    assert any(p.state is PlanState.REPLANNING and "within 3 s" in p.reason for p in w.plans)
+
+
+def test_an_action_on_what_the_plan_names_stays_a_deviation(server):
+    """Greg takes the glue the plan gives the robot: a deviation, as for an HTN plan (6.6.1)."""
+    from services.plan_management.mamdp_run import MamdpRun
+
+    w = Brackets(server, follow=False)
+    w.goal()
+    w.run(10, until=lambda w: w.pm.goal.execution is not None and greg_node(w) is not None)
+    ex = w.pm.goal.execution
+    named = {v for a in ex.streams for r in ex.remaining(a) for v in r.node.parameters.values()}
+    obj = next(o for o in ("glue", "bracket1", "bracket2", "bracket3") if o in named)
+    take = DetectedAction(action_id="x", agent="greg", action="take", parameters={"agent": "greg", "object": obj},
+                          postconditions=[Triple(subject=obj, predicate="isAt", value="greg")])
+    assert not MamdpRun.leaves_plan_alone(ex, take)
+    walk = DetectedAction(action_id="y", agent="greg", action="move", parameters={"agent": "greg", "location": "counter"},
+                          postconditions=[Triple(subject="greg", predicate="isAt", value="counter")])
+    assert MamdpRun.leaves_plan_alone(ex, walk)

@@ -79,6 +79,8 @@ def test_the_goal_holds(server):
     ({"domain": "coworker", "goal": "clean"}, PlanErrorKind.BAD_REQUEST, "no multi-agent MDP models"),
     ({"agents": ["robot", "max"]}, PlanErrorKind.BAD_REQUEST, "max"),
     ({"world_facts": facts(greg__isAt="the_moon")}, PlanErrorKind.BAD_REQUEST, "the_moon"),
+    ({"world_facts": facts(greg__isAt="counter")}, PlanErrorKind.BAD_REQUEST,
+     "greg is at counter, away from the locations of the models"),
     ({"domain": "nowhere"}, PlanErrorKind.BAD_REQUEST, "nowhere"),
 ])
 def test_bad_requests_are_plan_errors(server, change, kind, text):
