@@ -205,26 +205,52 @@ def policy_matrix(mdp: SparseMDP, policy: np.ndarray) -> sp.csr_matrix:
         shape=(mdp.n_states, mdp.n_states))
 
 
-def _transient_system(mdp: SparseMDP, policy: np.ndarray):
+@dataclass
+class TransientSystem:
+    """The Markov chain of a fixed policy, split at the states where it acts (``idx``).
+
+    Built once by :func:`transient_system` and shared by :func:`evaluate_policy` and
+    :func:`absorption` of the same policy (a macro's cost and its exit distribution).
+    """
+
+    idx: np.ndarray
+    pos: np.ndarray
+    p: sp.csr_matrix
+    p_t: sp.csr_matrix
+    """The rows of ``p`` of the states in ``idx``."""
+    ptt: sp.csr_matrix
+    _a: sp.csc_matrix | None = field(default=None, repr=False)
+
+    @property
+    def a(self) -> sp.csc_matrix:
+        """``I - P_TT`` (CSC, for the sparse LU)."""
+        if self._a is None:
+            self._a = (sp.identity(len(self.idx), format="csc") - self.ptt).tocsc()
+        return self._a
+
+
+def transient_system(mdp: SparseMDP, policy: np.ndarray) -> TransientSystem:
     moving = policy >= 0
     idx = np.flatnonzero(moving)
     pos = np.full(mdp.n_states, -1, dtype=np.int64)
     pos[idx] = np.arange(len(idx))
     p = policy_matrix(mdp, policy)
-    ptt = p[idx][:, idx]
-    a = (sp.identity(len(idx), format="csc") - ptt).tocsc()
-    return idx, pos, p, a
+    p_t = p[idx]
+    return TransientSystem(idx, pos, p, p_t, p_t[:, idx])
 
 
-def evaluate_policy(mdp: SparseMDP, policy: np.ndarray, costs: np.ndarray | None = None) -> np.ndarray:
+def evaluate_policy(mdp: SparseMDP, policy: np.ndarray, costs: np.ndarray | None = None, *,
+                    system: TransientSystem | None = None) -> np.ndarray:
     """Expected accumulated cost of ``policy`` until a state where it takes no action.
 
     Solves ``(I - P_TT) v = c_T`` on the states where the policy acts (a sparse LU). ``costs``
     (per transition row, default ``row_cost``) lets the caller evaluate another cost of the same
     chain. The policy must reach a stopping state with probability 1 (a proper policy).
+    ``system``: :func:`transient_system` of ``policy``, when the caller has it.
     """
     row_cost = mdp.row_cost if costs is None else np.asarray(costs, dtype=np.float64)
-    idx, pos, _, a = _transient_system(mdp, policy)
+    system = transient_system(mdp, policy) if system is None else system
+    idx, pos = system.idx, system.pos
     v = np.zeros(mdp.n_states)
     if not len(idx):
         return v
@@ -234,13 +260,14 @@ def evaluate_policy(mdp: SparseMDP, policy: np.ndarray, costs: np.ndarray | None
     c = np.bincount(pos[mdp.sa_state[mdp.row_sa[rows]]], weights=mdp.row_prob[rows] * row_cost[rows],
                     minlength=len(idx))
     try:
-        v[idx] = spla.splu(a).solve(c)
+        v[idx] = spla.splu(system.a).solve(c)
     except RuntimeError as exc:
         raise SolverError(f"the policy does not terminate from every state it acts in ({exc})") from exc
     return v
 
 
-def absorption(mdp: SparseMDP, policy: np.ndarray, tol: float = 1e-13) -> sp.csr_matrix:
+def absorption(mdp: SparseMDP, policy: np.ndarray, tol: float = 1e-13, *,
+               system: TransientSystem | None = None) -> sp.csr_matrix:
     """``B[s, g]``: probability that ``policy`` started in ``s`` stops in state ``g``.
 
     The absorption probabilities of the policy's Markov chain, ``B_T = (I - P_TT)^-1 P_TS``
@@ -251,13 +278,14 @@ def absorption(mdp: SparseMDP, policy: np.ndarray, tol: float = 1e-13) -> sp.csr
     rounds as the chain is deep. If it does not within ``n`` rounds, the system is solved by LU.
     """
     n = mdp.n_states
-    idx, pos, p, a = _transient_system(mdp, policy)
+    system = transient_system(mdp, policy) if system is None else system
+    idx = system.idx
     stop = np.flatnonzero(policy < 0)
     ident = sp.csr_matrix((np.ones(len(stop)), (stop, stop)), shape=(n, n))
     if not len(idx) or not len(stop):
         return ident
-    p = p.tocsr()
-    ptt = p[idx][:, idx].tocoo()
+    p_ts = system.p_t[:, stop]
+    ptt = system.ptt.tocoo()
     on_diag = ptt.row == ptt.col
     loop = np.zeros(len(idx))
     np.add.at(loop, ptt.row[on_diag], ptt.data[on_diag])
@@ -266,17 +294,20 @@ def absorption(mdp: SparseMDP, policy: np.ndarray, tol: float = 1e-13) -> sp.csr
     scale = 1.0 / (1.0 - loop)
     off = ~on_diag
     ptt = sp.csr_matrix((ptt.data[off] * scale[ptt.row[off]], (ptt.row[off], ptt.col[off])), shape=ptt.shape)
-    pts = (sp.diags(scale) @ p[idx][:, stop]).tocsr()
+    pts = (sp.diags(scale) @ p_ts).tocsr()
     b = pts.copy()
     for _ in range(len(idx) + 1):
         nb = (pts + ptt @ b).tocsr()
-        diff = abs(nb - b).max() if nb.nnz or b.nnz else 0.0
+        if np.array_equal(nb.indptr, b.indptr) and np.array_equal(nb.indices, b.indices):
+            diff = float(np.max(np.abs(nb.data - b.data), initial=0.0))   # abs(nb - b).max(), cheaper
+        else:
+            diff = abs(nb - b).max() if nb.nnz or b.nnz else 0.0
         b = nb
         if diff < tol:
             break
     else:
         try:
-            x = spla.splu(a).solve(p[idx][:, stop].toarray())
+            x = spla.splu(system.a).solve(p_ts.toarray())
         except RuntimeError as exc:
             raise SolverError(f"the policy does not terminate from every state it acts in ({exc})") from exc
         x[np.abs(x) < 1e-15] = 0.0

@@ -22,13 +22,17 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
-from reasoning.value_iteration import SparseMDP, Solution, absorption, evaluate_policy, value_iteration
+from reasoning.value_iteration import (SparseMDP, Solution, absorption, evaluate_policy, transient_system,
+                                       value_iteration)
 
 from .actions import CAction, Kind, outcomes
 from .errors import ModelError
 from .space import Space
 
-MacroExpander = Callable[["CompiledModel", int, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+MacroExpander = Callable[["CompiledModel", list[int], np.ndarray, list[np.ndarray]],
+                         tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]]
+"""``(model, macro action indices, states, single_i of the states) -> (src, action, dst, prob, cost)``:
+one row per outcome of every macro action from the layer ``states`` (``src`` a row of ``states``)."""
 """``(model, action index, states) -> (applicable, src, dst, prob, cost per applicable state)``."""
 ExpectedCost = Callable[[int, np.ndarray], np.ndarray]
 """``(slot, single_i states) -> expectedCost_i`` (inf where agent i cannot reach its goal)."""
@@ -64,6 +68,7 @@ class CompiledModel:
     stats: Stats = field(default_factory=Stats)
     assisted: bool = False
     _absorption: object = field(repr=False, default=None)
+    _transient: tuple | None = field(repr=False, default=None)
     _slot_goal: list = field(repr=False, default_factory=list)
     _exits: dict = field(repr=False, default_factory=dict)
 
@@ -111,8 +116,14 @@ class CompiledModel:
     def absorption(self):
         """``B[s, g]``: where the policy started in ``s`` ends (Hauskrecht et al. 1998)."""
         if self._absorption is None:
-            self._absorption = absorption(self.mdp, self.solution.policy)
+            self._absorption = absorption(self.mdp, self.solution.policy, system=self._system())
         return self._absorption
+
+    def _system(self):
+        """The policy's :func:`~reasoning.value_iteration.transient_system` (one per solution)."""
+        if self._transient is None or self._transient[0] is not self.solution:
+            self._transient = (self.solution, transient_system(self.mdp, self.solution.policy))
+        return self._transient[1]
 
     def exit_classes(self, cols: tuple[int, ...]):
         """Where the policy ends, seen only through columns ``cols``: ``(class rows, B_X)``.
@@ -169,28 +180,34 @@ class CompiledModel:
         known = np.unique(space.encode(start))
         frontier = space.decode(known)
         rec_src, rec_act, rec_dst, rec_p, rec_c = [], [], [], [], []
+        macro = [a for a, action in enumerate(self.actions) if action.is_macro]
+        primitive = [a for a, action in enumerate(self.actions) if not action.is_macro]
+        if macro and expand_macro is None:
+            raise ModelError(f"{self.name}: macro {self.actions[macro[0]].name} without a hierarchy")
         while len(frontier):
             layer = len(rec_dst)
             expand = frontier[~self.goal_of(frontier)]
             if len(expand):
                 singles = [self.single(i, expand) for i in range(space.n)]
                 src_codes = space.encode(expand)
-                for a_idx, action in enumerate(self.actions):
-                    if action.is_macro:
-                        if expand_macro is None:
-                            raise ModelError(f"{self.name}: macro {action.name} without a hierarchy")
-                        app, src, dst, prob, cost = expand_macro(self, a_idx, expand)
-                        cost_rows = cost[np.searchsorted(app, src)] if len(src) else np.zeros(0)
-                    else:
-                        app, src, dst, prob = outcomes(space, action, expand, singles)
-                        cost_rows = np.full(len(src), action.cost)
+                for a_idx in primitive:
+                    action = self.actions[a_idx]
+                    app, src, dst, prob = outcomes(space, action, expand, singles)
                     if not len(src):
                         continue
                     rec_src.append(src_codes[src])
                     rec_act.append(np.full(len(src), a_idx, dtype=np.int64))
                     rec_dst.append(space.encode(dst))
                     rec_p.append(prob)
-                    rec_c.append(cost_rows)
+                    rec_c.append(np.full(len(src), action.cost))
+                if macro:
+                    src, act, dst, prob, cost = expand_macro(self, macro, expand, singles)
+                    if len(src):
+                        rec_src.append(src_codes[src])
+                        rec_act.append(act)
+                        rec_dst.append(space.encode(dst))
+                        rec_p.append(prob)
+                        rec_c.append(cost)
             new = np.unique(np.concatenate(rec_dst[layer:])) if len(rec_dst) > layer else np.zeros(0, np.int64)
             new = np.setdiff1d(new, known, assume_unique=True)
             if len(known) + len(new) > max_states:
@@ -255,6 +272,6 @@ class CompiledModel:
         self.stats.sweeps = self.solution.sweeps
         if self.space.n > 1:
             policy = self.solution.policy
-            self.incurred = evaluate_policy(self.mdp, policy, costs=self._step_cost)
+            self.incurred = evaluate_policy(self.mdp, policy, costs=self._step_cost, system=self._system())
             self.incurred[~np.isfinite(self.solution.value)] = np.inf
         self.stats.solve_s = time.perf_counter() - t0

@@ -28,8 +28,8 @@ from . import names as N
 from .actions import CAction, Kind, build_actions
 from .compiled import CompiledModel
 from .errors import ModelError
-from .macros import MacroModel
-from .space import Slot, Space
+from .macros import FULL_SPAN, MacroModel, batch_outcomes
+from .space import Slot, Space, space_key
 from .spec import IDLE_KEY, Library, idle_model
 
 
@@ -70,12 +70,17 @@ class Hierarchy:
     what its agents' actions accumulate (True, default) or its value with the goal estimate of 9.4.6.
     ``goal_costs``: the goal transitions of a MAMDP cost ``expectedCost`` (9.4.6; False: their step
     cost, as in one flat joint MDP). ``check_conflicts``: reject conflicting MAMDPs (9.4.5).
+    ``batched`` (default): the macro actions of a layer are answered together, macro models of one
+    structure share their key table and a small one is computed whole at its first use (see
+    :mod:`.macros`); False is the unbatched path (one call per action, each macro model its own
+    table, only the keys met), which gives the same models, values and policies.
     """
 
     def __init__(self, library: Library, *, joint: str = "macro", incurred_macro_cost: bool = True,
                  goal_costs: bool = True, check_conflicts: bool = True, tol: float = 1e-9,
-                 deadline: float | None = None, reuse_structure: bool = True):
+                 deadline: float | None = None, reuse_structure: bool = True, batched: bool = True):
         self.library = library
+        self.batched = batched
         self.reuse_structure = reuse_structure
         self._by_structure: dict[tuple, CompiledModel] = {}
         self.deadline = deadline
@@ -92,6 +97,9 @@ class Hierarchy:
         self._assist_costs: dict[str, float] | None = None
         self._spaces: dict[tuple, Space] = {}
         self._macro_models: dict[tuple, MacroModel] = {}
+        self._key_tables: dict[tuple, object] = {}
+        self._conflicts: dict[tuple, bool] = {}
+        """Macro outcomes by structure (:attr:`MacroModel.signature`), shared across instances."""
 
     # -- naming (9.5) ---------------------------------------------------------------------------------
     @staticmethod
@@ -138,10 +146,10 @@ class Hierarchy:
 
     def space(self, slots: list[Slot]) -> Space:
         """The :class:`Space` of ``slots`` (cached: one per models and instance)."""
-        key = tuple((s.model.key, tuple(sorted(s.instance.items())), s.index) for s in slots)
+        key = space_key(slots)
         sp = self._spaces.get(key)
         if sp is None:
-            sp = self._spaces[key] = Space(slots)
+            sp = self._spaces[key] = Space(slots, self._spaces)
         return sp
 
     # -- building --------------------------------------------------------------------------------------
@@ -197,7 +205,7 @@ class Hierarchy:
         rows = model.start_states() if start is None else start
         if not len(rows):
             raise ModelError(f"{space.parametrized_name}: no start state (S0 is empty)")
-        model.explore(rows, self._expand_macro, deadline=self.deadline)
+        model.explore(rows, self._expand_macros, deadline=self.deadline)
         expected = self._expected_cost_fn(space) if space.n > 1 and self.goal_costs else None
         model.build_mdp(expected)
         model.solve(self.tol, deadline=self.deadline)
@@ -234,6 +242,19 @@ class Hierarchy:
         with_goal = [i for i, s in enumerate(space.slots) if s.model.key != IDLE_KEY]
         if len(with_goal) < 2:
             return
+        # what the check reads: the agents' generic models, the space's structure, single_i
+        key = (tuple(s.model.key for s in space.slots), space.signature(),
+               tuple(tuple((col, t.tobytes()) for col, t in space._singles[i]) for i in range(space.n)))
+        conflicting = self._conflicts.get(key)
+        if conflicting is None:
+            conflicting = self._conflicts[key] = self._no_joint_goal(space, with_goal)
+        if conflicting:
+            reason = (f"{space.parametrized_name}: no congruent state satisfies every agent's goal "
+                      "(conflicting goals, 9.4.5)")
+            self.stats.rejected[space.parametrized_name] = reason
+            raise ConflictError(reason)
+
+    def _no_joint_goal(self, space: Space, with_goal: list[int]) -> bool:
         if space.size > 20_000_000:
             raise ModelError(f"{space.parametrized_name}: too large to check for conflicting goals")
         rows = space.product()
@@ -247,11 +268,7 @@ class Hierarchy:
             rows = rows[np.isin(own_codes, b.model.space.encode(reach))]
             if not len(rows):
                 break
-        if not len(rows):
-            reason = (f"{space.parametrized_name}: no congruent state satisfies every agent's goal "
-                      "(conflicting goals, 9.4.5)")
-            self.stats.rejected[space.parametrized_name] = reason
-            raise ConflictError(reason)
+        return not len(rows)
 
     # -- expectedCost (9.4.6) ----------------------------------------------------------------------------
     def _expected_cost_fn(self, space: Space):
@@ -321,18 +338,37 @@ class Hierarchy:
         # parent's name, so a top model explored again from a new state reuses what it learnt.
         key = (model.space.parametrized_name, model.key, model.assisted, bound.parametrized_name, id(bound.model))
         if key not in self._macro_models:
-            self._macro_models[key] = MacroModel(model.space, bound.space, bound.model, incurred=self.incurred)
+            self._macro_models[key] = MacroModel(
+                model.space, bound.space, bound.model, incurred=self.incurred,
+                tables=self._key_tables if self.reuse_structure and self.batched else None,
+                full_span=FULL_SPAN if self.batched else 0)
         return self._macro_models[key]
 
-    def _expand_macro(self, model: CompiledModel, a_idx: int, states: np.ndarray):
-        action = model.actions[a_idx]
-        empty = np.zeros(0, dtype=np.int64)
-        mm = self.macro_model(model, a_idx)
-        if mm is None:
+    def _expand_macros(self, model: CompiledModel, a_idxs: list[int], states: np.ndarray,
+                       singles: list[np.ndarray]):
+        """The outcomes of macro actions ``a_idxs`` from a layer of ``model``'s exploration.
+
+        Batched (default): the actions whose macro models share a :class:`~.macros.KeyTable` are
+        answered in one :func:`~.macros.batch_outcomes` call; otherwise one call per action.
+        """
+        groups: dict = {}
+        for a_idx in a_idxs:
+            mm = self.macro_model(model, a_idx)
+            if mm is None:
+                continue
+            ok = None
+            for slot_i, test in model.actions[a_idx].pre_tests:
+                hit = test(singles[slot_i])
+                ok = hit if ok is None else ok & hit
+            idx = np.arange(len(states)) if ok is None else np.flatnonzero(ok)
+            if len(idx):
+                groups.setdefault(id(mm.table) if self.batched else a_idx, []).append((a_idx, mm, idx))
+        parts = []
+        for jobs in groups.values():
+            src, job, dst, prob, cost = batch_outcomes(states, [(mm, idx) for _, mm, idx in jobs])
+            if len(src):
+                parts.append((src, np.array([a for a, _, _ in jobs], dtype=np.int64)[job], dst, prob, cost))
+        if not parts:
+            empty = np.zeros(0, dtype=np.int64)
             return empty, empty, np.zeros((0, states.shape[1]), dtype=np.int64), np.zeros(0), np.zeros(0)
-        ok = np.ones(len(states), dtype=bool)
-        for slot_i, test in action.pre_tests:
-            ok &= test(model.single(slot_i, states))
-        idx = np.flatnonzero(ok)
-        app, src, dst, prob, cost = mm.outcomes(states[idx])
-        return idx[app], idx[src], dst, prob, cost
+        return tuple(np.concatenate(xs) for xs in zip(*parts))

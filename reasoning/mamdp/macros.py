@@ -45,6 +45,15 @@ class OptionSets:
         self.start = np.concatenate(([0], np.cumsum(self.count)[:-1])).astype(np.int64)
         self.vals = (np.concatenate([v for v, _ in sets]) if sets else np.zeros((0, width), dtype=np.int64)).reshape(-1, width)
         self.w = np.concatenate([w for _, w in sets]) if sets else np.zeros(0)
+        self._digest: bytes | None = None
+
+    @property
+    def digest(self) -> bytes:
+        """The content (counts, values, weights): equal digests expand every set alike."""
+        if self._digest is None:
+            self._digest = b"|".join((self.count.tobytes(), self.vals.tobytes(), np.asarray(self.vals.shape).tobytes(),
+                                      self.w.tobytes()))
+        return self._digest
 
     def expand(self, which: np.ndarray):
         """``(rep, vals, w)``: each row ``i`` repeated once per option of set ``which[i]``."""
@@ -82,22 +91,33 @@ def _entry_table(parent_images: tuple, child_images: tuple) -> OptionSets:
     return OptionSets(sets, len(child_images))
 
 
-def entry_distribution(parent: Space, keys: np.ndarray, key_cols: list[int], child: Space):
-    """``(key index, child state rows, probability)`` of entering ``child`` from each parent key."""
+def entry_plan(parent: Space, key_cols: list[int], child: Space) -> list[tuple]:
+    """Per real variable of ``child``: (key positions of the parent's columns on it, their radix,
+    the entry table, the child's columns). What :func:`entry_distribution` reads, resolved once."""
     key_pos = {c: k for k, c in enumerate(key_cols)}
-    k_idx = np.arange(len(keys))
-    crows = np.full((len(keys), len(child.variables)), -1, dtype=np.int64)
-    w = np.ones(len(keys))
+    plan = []
     for r, ccols in child.by_real.items():
         pcols = parent.by_real.get(r, [])
         table = _entry_table(tuple(tuple(parent.variables[c].images) for c in pcols),
                              tuple(tuple(child.variables[c].images) for c in ccols))
+        plan.append((tuple(key_pos[c] for c in pcols), tuple(len(parent.variables[c].values) for c in pcols),
+                     table, tuple(ccols)))
+    return plan
+
+
+def entry_distribution(parent: Space, keys: np.ndarray, key_cols: list[int], child: Space, plan=None):
+    """``(key index, child state rows, probability)`` of entering ``child`` from each parent key."""
+    plan = entry_plan(parent, key_cols, child) if plan is None else plan
+    k_idx = np.arange(len(keys))
+    crows = np.full((len(keys), len(child.variables)), -1, dtype=np.int64)
+    w = np.ones(len(keys))
+    for kpos, radix, table, ccols in plan:
         combo = np.zeros(len(k_idx), dtype=np.int64)
-        for c in pcols:
-            combo = combo * len(parent.variables[c].values) + keys[k_idx, key_pos[c]]
+        for kp, n in zip(kpos, radix):
+            combo = combo * n + keys[k_idx, kp]
         rep, vals, ws = table.expand(combo)
         k_idx, crows, w = k_idx[rep], crows[rep], w[rep] * ws
-        crows[:, ccols] = vals
+        crows[:, list(ccols)] = vals
     return k_idx, crows, w
 
 
@@ -132,33 +152,78 @@ def _exit_table(p_images: tuple, c_images: tuple) -> tuple[OptionSets, np.ndarra
     return OptionSets(sets, 1), strides
 
 
+FULL_SPAN = 4096
+"""A macro whose parent keys number at most this many computes them all at its first use: one
+numpy pass instead of one per layer of the parent's exploration (most keys are met anyway)."""
+
+
+class KeyTable:
+    """What a macro learnt, per key code: whether it can run, its cost, its outcome rows.
+
+    Shared by every :class:`MacroModel` of one *structure* (:attr:`MacroModel.signature`): the
+    same sub-model entered and left through the same tables at the same key positions gives the
+    same outcomes for the same key values, whichever parameter instance the names carry.
+    """
+
+    def __init__(self, width: int):
+        self.codes = np.zeros(0, dtype=np.int64)
+        self.live = np.zeros(0, dtype=bool)
+        self.cost = np.zeros(0)
+        self.start = np.zeros(0, dtype=np.int64)
+        self.count = np.zeros(0, dtype=np.int64)
+        self.new = np.zeros((0, width), dtype=np.int64)
+        self.p = np.zeros(0)
+        self.full = False
+        """Every key computed (codes are then positions)."""
+        self.bad = None
+        self.computed = 0
+        """Calls of :meth:`MacroModel.key_outcomes` that filled this table."""
+
+
 class MacroModel:
     """The transition and cost model of one macro action in one parent model.
 
     Outcomes depend only on the parent's *key*: its values on the real variables the sub-model has.
-    They are computed once per key (:meth:`key_outcomes`) and kept, so that the breadth-first
-    exploration of the parent asks only about keys it has not seen.
+    They are computed once per key (:meth:`key_outcomes`) and kept in a :class:`KeyTable`, so that
+    the breadth-first exploration of the parent asks only about keys it has not seen. With
+    ``tables`` (a dict kept by the hierarchy), macro models of the same structure share one table;
+    ``full_span`` is :data:`FULL_SPAN` (0: only the keys met, as they are met).
     """
 
-    def __init__(self, parent: Space, child: Space, model: CompiledModel, *, incurred: bool = True):
+    def __init__(self, parent: Space, child: Space, model: CompiledModel, *, incurred: bool = True,
+                 tables: dict | None = None, full_span: int = FULL_SPAN):
         self.parent, self.child, self.model, self.incurred = parent, child, model, incurred
-        self.key_cols = sorted({c for r in child.by_real for c in parent.by_real.get(r, [])})
+        self.full_span = full_span
+        self.key_cols = list(dict.fromkeys(c for r in child.by_real for c in parent.by_real.get(r, [])))
         self.radix = np.array([len(parent.variables[c].values) for c in self.key_cols], dtype=np.int64)
+        native = sorted(range(len(self.key_cols)), key=lambda k: self.key_cols[k])
+        self._native = native if native != list(range(len(self.key_cols))) else None
         self.ecols = tuple(sorted(c for r, cs in child.by_real.items() if r in parent.by_real for c in cs))
-        self._codes = np.zeros(0, dtype=np.int64)
-        self._live = np.zeros(0, dtype=bool)
-        self._cost = np.zeros(0)
-        self._start = np.zeros(0, dtype=np.int64)
-        self._count = np.zeros(0, dtype=np.int64)
-        self._rows_new: list[np.ndarray] = []
-        self._rows_p: list[np.ndarray] = []
-        self._new = np.zeros((0, len(self.key_cols)), dtype=np.int64)
-        self._p = np.zeros(0)
+        self._entry = entry_plan(parent, self.key_cols, child)
+        epos = {c: k for k, c in enumerate(self.ecols)}
+        self._exit = []
+        for col in self.key_cols:
+            ccols = child.by_real.get(parent.variables[col].real)
+            if not ccols:
+                self._exit.append(None)
+                continue
+            options, strides = exit_options(parent, col, child, ccols)
+            self._exit.append((options, strides, tuple(epos[c] for c in ccols), parent.variables[col].name))
+        self.signature = (
+            id(model), incurred, self.ecols, tuple(self.radix.tolist()), len(child.variables),
+            tuple((kpos, radix, table.digest, ccols) for kpos, radix, table, ccols in self._entry),
+            tuple(None if e is None else (e[0].digest, e[1].tobytes(), e[2]) for e in self._exit))
+        """Everything :meth:`key_outcomes` reads, as functions of the key values."""
+        if tables is None:
+            self.table = KeyTable(len(self.key_cols))
+        else:
+            self.table = tables.setdefault(self.signature, KeyTable(len(self.key_cols)))
 
-    def codes(self, states: np.ndarray) -> np.ndarray:
-        code = np.zeros(len(states), dtype=np.int64)
+    def codes(self, states: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
+        """The key code of each state (of ``states[rows]`` with ``rows``)."""
+        code = np.zeros(len(states) if rows is None else len(rows), dtype=np.int64)
         for k, c in enumerate(self.key_cols):
-            code = code * self.radix[k] + states[:, c]
+            code = code * self.radix[k] + (states[:, c] if rows is None else states[rows, c])
         return code
 
     def decode(self, codes: np.ndarray) -> np.ndarray:
@@ -169,12 +234,16 @@ class MacroModel:
             rem //= self.radix[k]
         return out
 
-    def key_outcomes(self, keys: np.ndarray):
+    def key_outcomes(self, keys: np.ndarray, bad: np.ndarray | None = None):
         """``(live, cost, k, new, p)``: per key whether the macro can run and its expected cost;
-        per outcome row its key, the key columns' new values and the probability."""
-        parent, child, model = self.parent, self.child, self.model
+        per outcome row its key, the key columns' new values and the probability.
+
+        A goal state of the sub-model that the parent cannot represent is an error; with ``bad``
+        (an int array per key) it is recorded there instead (``1 + `` the key column) and the
+        key's rows through it are dropped, for keys the parent may never meet."""
+        child, model = self.child, self.model
         empty = np.zeros(0, dtype=np.int64)
-        k_idx, crows, w = entry_distribution(parent, keys, self.key_cols, child)
+        k_idx, crows, w = entry_distribution(self.parent, keys, self.key_cols, child, self._entry)
         cidx = model.index(crows) if len(crows) else empty
         ok = (cidx >= 0) & (w > 0)
         ok[ok] &= ~model.goal[cidx[ok]] & np.isfinite(model.solution.value[cidx[ok]])
@@ -186,28 +255,33 @@ class MacroModel:
         w = w / tot[k_idx]
         cost = np.bincount(k_idx, weights=w * model.macro_cost(self.incurred)[cidx], minlength=len(keys))
         class_rows, bx = model.exit_classes(self.ecols)
-        b = bx[cidx]
-        rep = np.repeat(np.arange(len(cidx)), np.diff(b.indptr))
+        # the rows cidx of B_X (as bx[cidx], without scipy's fancy-indexing overhead)
+        lo = bx.indptr[cidx].astype(np.int64)
+        cnt = bx.indptr[cidx + 1].astype(np.int64) - lo
+        rep = np.repeat(np.arange(len(cidx)), cnt)
+        at = np.repeat(lo - (np.cumsum(cnt) - cnt), cnt) + np.arange(len(rep))
         n_cls = max(len(class_rows), 1)
-        upair, inv_p = np.unique(k_idx[rep] * n_cls + b.indices.astype(np.int64), return_inverse=True)
-        dp = np.bincount(inv_p.reshape(-1), weights=b.data * w[rep])
+        upair, inv_p = np.unique(k_idx[rep] * n_cls + bx.indices[at].astype(np.int64), return_inverse=True)
+        dp = np.bincount(inv_p.reshape(-1), weights=bx.data[at] * w[rep])
         dk, dcls = upair // n_cls, upair % n_cls
         keep = dp > 1e-12
         dk, dcls, dp = dk[keep], dcls[keep], dp[keep]
         dp = dp / np.bincount(dk, weights=dp, minlength=len(keys))[dk]   # noise of the linear solves
         newk = keys[dk].copy()
         gvals = class_rows[dcls]
-        epos = {c: k for k, c in enumerate(self.ecols)}
-        for kp, col in enumerate(self.key_cols):
-            ccols = child.by_real.get(parent.variables[col].real)
-            if not ccols:
+        for kp, ex in enumerate(self._exit):
+            if ex is None:
                 continue
-            options, strides = exit_options(parent, col, child, ccols)
+            options, strides, gpos, vname = ex
             flat = keys[dk, kp] * strides[0]
-            for k, c in enumerate(ccols):
-                flat = flat + gvals[:, epos[c]] * strides[k + 1]
-            if np.any(options.count[flat] == 0):
-                raise ModelError(f"{model.name}: a goal state of the sub-model has no value of {parent.variables[col].name}")
+            for k, g in enumerate(gpos):
+                flat = flat + gvals[:, g] * strides[k + 1]
+            none = options.count[flat] == 0
+            if none.any():
+                if bad is None:
+                    raise ModelError(f"{model.name}: a goal state of the sub-model has no value of {vname}")
+                hit = dk[none]
+                bad[hit[bad[hit] == 0]] = kp + 1
             rep, vals, ws = options.expand(flat)
             dk, dp, newk, gvals = dk[rep], dp[rep] * ws, newk[rep], gvals[rep]
             newk[:, kp] = vals[:, 0]
@@ -218,44 +292,102 @@ class MacroModel:
         _, first, inv_rows = np.unique(dk * span + code, return_index=True, return_inverse=True)
         return live, cost, dk[first], newk[first], np.bincount(inv_rows.reshape(-1), weights=dp)
 
+    def _learn_all(self) -> None:
+        """Every key at once (:data:`FULL_SPAN`): one computation for the whole exploration."""
+        t = self.table
+        span = int(np.prod(self.radix)) if len(self.radix) else 1
+        bad = np.zeros(span, dtype=np.int64)
+        live, cost, k, newvals, p = self.key_outcomes(self.decode(np.arange(span, dtype=np.int64)), bad)
+        t.computed += 1
+        order = np.argsort(k, kind="stable")
+        t.new, t.p = newvals[order], p[order]
+        k = k[order]
+        t.start = np.searchsorted(k, np.arange(span), side="left")
+        t.count = np.searchsorted(k, np.arange(span), side="right") - t.start
+        t.codes, t.live, t.cost, t.bad, t.full = np.arange(span, dtype=np.int64), live, cost, bad, True
+
     def _learn(self, codes: np.ndarray) -> None:
-        new = np.setdiff1d(np.unique(codes), self._codes, assume_unique=True)
+        t = self.table
+        if t.full:
+            return
+        if not len(t.codes) and (int(np.prod(self.radix)) if len(self.radix) else 1) <= self.full_span:
+            self._learn_all()
+            return
+        new = np.setdiff1d(np.unique(codes), t.codes, assume_unique=True)
         if not len(new):
             return
         live, cost, k, newvals, p = self.key_outcomes(self.decode(new))
+        t.computed += 1
         order = np.argsort(k, kind="stable")
         k, newvals, p = k[order], newvals[order], p[order]
-        base = len(self._p)
+        base = len(t.p)
         start = base + np.searchsorted(k, np.arange(len(new)), side="left")
         count = np.searchsorted(k, np.arange(len(new)), side="right") - (start - base)
-        self._new = np.concatenate([self._new, newvals])
-        self._p = np.concatenate([self._p, p])
-        codes_all = np.concatenate([self._codes, new])
+        t.new = np.concatenate([t.new, newvals])
+        t.p = np.concatenate([t.p, p])
+        codes_all = np.concatenate([t.codes, new])
         order = np.argsort(codes_all, kind="stable")
-        self._codes = codes_all[order]
-        self._live = np.concatenate([self._live, live])[order]
-        self._cost = np.concatenate([self._cost, cost])[order]
-        self._start = np.concatenate([self._start, start])[order]
-        self._count = np.concatenate([self._count, count])[order]
+        t.codes = codes_all[order]
+        t.live = np.concatenate([t.live, live])[order]
+        t.cost = np.concatenate([t.cost, cost])[order]
+        t.start = np.concatenate([t.start, start])[order]
+        t.count = np.concatenate([t.count, count])[order]
 
-    def outcomes(self, states: np.ndarray):
-        """``(applicable, src, dst, prob, cost)`` from parent ``states`` ."""
-        empty = np.zeros(0, dtype=np.int64)
-        if not len(states):
-            return empty, empty, np.zeros((0, states.shape[1]), dtype=np.int64), np.zeros(0), np.zeros(0)
-        codes = self.codes(states)
-        self._learn(codes)
-        kpos = np.searchsorted(self._codes, codes)
-        app = np.flatnonzero(self._live[kpos])
-        kp = kpos[app]
-        c_app = self._count[kp]
-        src = np.repeat(app, c_app)
-        offs = np.repeat(self._start[kp], c_app) + (np.arange(len(src)) - np.repeat(np.cumsum(c_app) - c_app, c_app))
-        dst = states[src].copy()
-        if self.key_cols:
-            dst[:, self.key_cols] = self._new[offs]
-        bad = ~self.parent.congruent(dst)
-        if bad.any():
-            raise ModelError(f"{self.model.name}: leaving the macro gives an incongruent state "
-                             f"{self.parent.describe(dst[bad][0])}")
-        return app, src, dst, self._p[offs], self._cost[kp]
+
+def batch_outcomes(states: np.ndarray, jobs: list[tuple["MacroModel", np.ndarray]]):
+    """Outcomes of several macro actions of one parent, whose models share one :class:`KeyTable`.
+
+    ``jobs``: ``(macro model, rows of states where the action may start)``. Returns
+    ``(src, job, dst, prob, cost)``, one entry per outcome row: the row of ``states`` it starts
+    from, the job it belongs to, the parent state it leads to, its probability and the macro's
+    expected cost from ``src``. One pass of numpy calls for all the jobs (the parent's breadth-first
+    exploration asks about every macro action of a layer); per job, rows are ordered by ``src``,
+    then by the new state's values in the parent's column order, whichever jobs share the call.
+    """
+    mm0 = jobs[0][0]
+    t = mm0.table
+    rows = np.concatenate([idx for _, idx in jobs])
+    lens = np.array([len(idx) for _, idx in jobs], dtype=np.int64)
+    codes = np.concatenate([mm.codes(states, idx) for mm, idx in jobs])
+    empty = np.zeros(0, dtype=np.int64)
+    if not len(codes):
+        return empty, empty, np.zeros((0, states.shape[1]), dtype=np.int64), np.zeros(0), np.zeros(0)
+    mm0._learn(codes)
+    kpos = codes if t.full else np.searchsorted(t.codes, codes)
+    app = np.flatnonzero(t.live[kpos])
+    kp = kpos[app]
+    if t.bad is not None and len(kp):
+        err = t.bad[kp]
+        if err.any():
+            j = int(np.searchsorted(np.cumsum(lens), app[np.flatnonzero(err)[0]], side="right"))
+            mm = jobs[j][0]
+            vname = mm._exit[int(err[err > 0][0]) - 1][3]
+            raise ModelError(f"{mm.model.name}: a goal state of the sub-model has no value of {vname}")
+    c_app = t.count[kp]
+    src = np.repeat(app, c_app)
+    offs = np.repeat(t.start[kp], c_app) + (np.arange(len(src)) - np.repeat(np.cumsum(c_app) - c_app, c_app))
+    bounds = np.searchsorted(src, np.concatenate(([0], np.cumsum(lens))))
+    if any(mm._native is not None for mm, _ in jobs) and len(offs):
+        # the outcomes of a state in the order of the parent's columns (rows of one pair are then
+        # summed in the same order whichever instance first filled the table)
+        new = t.new[offs]
+        native = np.zeros(len(offs), dtype=np.int64)
+        for j, (mm, _) in enumerate(jobs):
+            lo, hi = bounds[j], bounds[j + 1]
+            for k in (mm._native or range(len(mm.key_cols))):
+                native[lo:hi] = native[lo:hi] * mm.radix[k] + new[lo:hi, k]
+        order = np.lexsort((native, src))
+        src, offs = src[order], offs[order]
+    dst = states[rows[src]]
+    new = t.new[offs]
+    for j, (mm, _) in enumerate(jobs):
+        if mm.key_cols:
+            lo, hi = bounds[j], bounds[j + 1]
+            dst[lo:hi, mm.key_cols] = new[lo:hi]
+    bad = ~mm0.parent.congruent(dst)
+    job = np.repeat(np.arange(len(jobs)), np.diff(bounds))
+    if bad.any():
+        first = np.flatnonzero(bad)[0]
+        raise ModelError(f"{jobs[job[first]][0].model.name}: leaving the macro gives an incongruent state "
+                         f"{mm0.parent.describe(dst[first])}")
+    return rows[src], job, dst, t.p[offs], t.cost[kpos[src]]

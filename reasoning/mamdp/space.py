@@ -140,10 +140,17 @@ def _images(decls: Sequence[tuple[Slot, VariableDecl]], param_values: Mapping[st
     return [values[i] for i in keep], [images[i] for i in keep], bool(abstract_vals)
 
 
+def space_key(slots: Sequence[Slot]) -> tuple:
+    """What a :class:`Space` is a function of: the models, their instances and indices."""
+    return tuple((s.model.key, tuple(sorted(s.instance.items())), s.index) for s in slots)
+
+
 class Space:
     """Variables, parameters and conversions of one model (``n = 1``) or MAMDP (``n >= 2``)."""
 
-    def __init__(self, slots: Sequence[Slot]):
+    def __init__(self, slots: Sequence[Slot], cache: dict | None = None):
+        """``cache``: spaces by :func:`space_key`, shared with the hierarchy (for the agents' own spaces)."""
+        self._cache = cache
         if not slots:
             raise ModelError("a model needs at least one agent model")
         if len(slots) > 1 and any(s.index != i + 1 for i, s in enumerate(slots)):
@@ -251,7 +258,14 @@ class Space:
             return self
         if self._slot_spaces[i] is None:
             s = self.slots[i]
-            self._slot_spaces[i] = Space([Slot(s.model, s.instance, 0)])
+            own = [Slot(s.model, s.instance, 0)]
+            if self._cache is None:
+                self._slot_spaces[i] = Space(own)
+            else:
+                key = space_key(own)
+                if key not in self._cache:
+                    self._cache[key] = Space(own, self._cache)
+                self._slot_spaces[i] = self._cache[key]
         return self._slot_spaces[i]
 
     # -- congruence --------------------------------------------------------------------------------
