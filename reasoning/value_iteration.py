@@ -298,10 +298,7 @@ def absorption(mdp: SparseMDP, policy: np.ndarray, tol: float = 1e-13, *,
     b = pts.copy()
     for _ in range(len(idx) + 1):
         nb = (pts + ptt @ b).tocsr()
-        if np.array_equal(nb.indptr, b.indptr) and np.array_equal(nb.indices, b.indices):
-            diff = float(np.max(np.abs(nb.data - b.data), initial=0.0))   # abs(nb - b).max(), cheaper
-        else:
-            diff = abs(nb - b).max() if nb.nnz or b.nnz else 0.0
+        diff = abs(nb - b).max() if nb.nnz or b.nnz else 0.0
         b = nb
         if diff < tol:
             break

@@ -98,8 +98,10 @@ class Hierarchy:
         self._spaces: dict[tuple, Space] = {}
         self._macro_models: dict[tuple, MacroModel] = {}
         self._key_tables: dict[tuple, object] = {}
-        self._conflicts: dict[tuple, bool] = {}
         """Macro outcomes by structure (:attr:`MacroModel.signature`), shared across instances."""
+        self._conflicts: dict[tuple, bool] = {}
+        """Whether a MAMDP's goals conflict, by what the check reads (its structure and single_i)."""
+        self._names: dict[tuple, str] = {}
 
     # -- naming (9.5) ---------------------------------------------------------------------------------
     @staticmethod
@@ -138,6 +140,12 @@ class Hierarchy:
         """The *name* of a MAMDP built from ``slots`` (9.5)."""
         if len(slots) == 1:
             return slots[0].model.name
+        key = space_key(slots)
+        if key not in self._names:
+            self._names[key] = self._mamdp_name(slots)
+        return self._names[key]
+
+    def _mamdp_name(self, slots: list[Slot]) -> str:
         segs = []
         for i, s in enumerate(slots):
             ps = [s.instance[p] if self.parameters_in_common(slots, i, p) else p for p in N.parts(s.model.name)]

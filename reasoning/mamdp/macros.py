@@ -40,11 +40,12 @@ from .space import Space
 class OptionSets:
     """Lists of weighted options, flattened so that rows can be expanded without a Python loop."""
 
-    def __init__(self, sets: list[tuple[np.ndarray, np.ndarray]], width: int):
-        self.count = np.array([len(w) for _, w in sets], dtype=np.int64)
+    def __init__(self, count: list[int], vals: list[tuple[int, ...]], w: list[float], width: int):
+        """Set ``k`` holds ``count[k]`` options; ``vals`` and ``w`` are every set's options in turn."""
+        self.count = np.array(count, dtype=np.int64)
         self.start = np.concatenate(([0], np.cumsum(self.count)[:-1])).astype(np.int64)
-        self.vals = (np.concatenate([v for v, _ in sets]) if sets else np.zeros((0, width), dtype=np.int64)).reshape(-1, width)
-        self.w = np.concatenate([w for _, w in sets]) if sets else np.zeros(0)
+        self.vals = np.array(vals, dtype=np.int64).reshape(-1, width)
+        self.w = np.array(w, dtype=float)
         self._digest: bytes | None = None
 
     @property
@@ -76,7 +77,7 @@ def _entry_table(parent_images: tuple, child_images: tuple) -> OptionSets:
     """
     dom = frozenset.intersection(*(frozenset().union(*imgs) for imgs in child_images))
     by_real = [{r: j for j, img in enumerate(imgs) for r in img} for imgs in child_images]
-    sets = []
+    count, vals, w = [], [], []
     for combo in itertools.product(*[range(len(imgs)) for imgs in parent_images]):
         real = set(dom)
         for imgs, v in zip(parent_images, combo):
@@ -86,9 +87,10 @@ def _entry_table(parent_images: tuple, child_images: tuple) -> OptionSets:
             t = tuple(br[x] for br in by_real)
             tuples[t] = tuples.get(t, 0) + 1
         total = max(sum(tuples.values()), 1)
-        sets.append((np.array(list(tuples), dtype=np.int64).reshape(-1, len(child_images)),
-                     np.array(list(tuples.values()), dtype=float) / total))
-    return OptionSets(sets, len(child_images))
+        count.append(len(tuples))
+        vals.extend(tuples)
+        w.extend(n / total for n in tuples.values())
+    return OptionSets(count, vals, w, len(child_images))
 
 
 def entry_plan(parent: Space, key_cols: list[int], child: Space) -> list[tuple]:
@@ -132,7 +134,7 @@ def exit_options(parent: Space, col: int, child: Space, ccols: list[int]) -> tup
 @lru_cache(maxsize=4096)
 def _exit_table(p_images: tuple, c_images: tuple) -> tuple[OptionSets, np.ndarray]:
     shape = [len(p_images)] + [len(imgs) for imgs in c_images]
-    sets = []
+    count, vals, w = [], [], []
     for flat in itertools.product(*[range(n) for n in shape]):
         old, cvals = flat[0], flat[1:]
         real = frozenset.intersection(*(imgs[v] for imgs, v in zip(c_images, cvals)))
@@ -146,10 +148,11 @@ def _exit_table(p_images: tuple, c_images: tuple) -> tuple[OptionSets, np.ndarra
         else:
             tot = sum(n for _, n in comp)
             opts = [(j, n / tot) for j, n in comp]
-        sets.append((np.array([[j] for j, _ in opts], dtype=np.int64).reshape(-1, 1),
-                     np.array([x for _, x in opts], dtype=float)))
+        count.append(len(opts))
+        vals.extend((j,) for j, _ in opts)
+        w.extend(x for _, x in opts)
     strides = np.concatenate((np.cumprod(shape[::-1])[::-1][1:], [1])).astype(np.int64)
-    return OptionSets(sets, 1), strides
+    return OptionSets(count, vals, w, 1), strides
 
 
 FULL_SPAN = 4096

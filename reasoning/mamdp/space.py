@@ -158,6 +158,7 @@ class Space:
         self.slots = list(slots)
         self.n = len(slots)
         self._pname: str | None = None
+        self._signature: tuple | None = None
         where = self.name
         self.parameters: dict[str, str] = {}
         for s in self.slots:
@@ -219,8 +220,11 @@ class Space:
 
     def signature(self) -> tuple:
         """What the structure of the compiled model depends on in the instance (see hierarchy)."""
-        return (tuple((v.name, tuple(v.values), tuple(len(i) for i in v.images)) for v in self.variables),
+        if self._signature is None:
+            self._signature = (
+                tuple((v.name, tuple(v.values), tuple(len(i) for i in v.images)) for v in self.variables),
                 tuple(sorted((k, m.tobytes()) for k, m in self.compat.items())))
+        return self._signature
 
     # -- single_i ---------------------------------------------------------------------------------
     def _single_maps(self, i: int) -> list[tuple[int, np.ndarray]]:
