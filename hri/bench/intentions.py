@@ -36,6 +36,17 @@ Metrics, each the median over repetitions of the measuring thread's CPU time (``
   precedes the first solve). A growth metric like ``ig_build_ms``: the baseline is the figure
   pinned in :data:`PINNED` for that case; ``params.growth`` is over the smallest case *of the
   same domain* (k=2 switches, or the household with no extra objects).
+* Household sizes (issue 19.5): ``mdp_states`` and ``mdp_solve_ms`` of Greg's ``drink_water``
+  with :data:`HOUSEHOLD_EXTRA` (0, 1, 5) extra glasses and bottles, for the exact model
+  (``params.model = "exact"``, explored up to :data:`EXACT_BUDGET` states; a space that passes it
+  is ``truncated``: its states are a lower bound and it has no exact solve, ``mdp_solve_ms`` NaN)
+  and for its abstraction (``"abstracted"``, :class:`~services.intention_recognition.abstraction.AbstractHumanMDP`
+  at the domain's width: ``mdp_states`` the states of its generic models, ``mdp_solve_ms`` the value
+  iteration of all of them). ``params.first_answer_ms`` is ``V(s0)`` from a fresh model
+  (exploration and solves), ``params.value`` that value (the two models agree where both fit).
+  The exact cases are the ``mdp_solve_ms`` growth cells above (``params.domain = "household"``).
+  Baselines: an abstracted figure is over the exact one of the same household (none for the
+  solve when the exact space passes the budget); the exact ``mdp_states`` over the smallest household.
 
 While the graph has one boolean node per intention and an exclusive-or node over all of them, its
 pgmpy tables grow as 2^N: cells with N above :data:`MAX_EXPONENTIAL_N` are then skipped (said on
@@ -60,7 +71,10 @@ QUICK_INTENTIONS = (2, 3)
 QUICK_ACTIONS = (2, 4)
 SWITCHES = (2, 4, 6, 8, 10, 12)
 QUICK_SWITCHES = (2, 3)
-HOUSEHOLD_EXTRA = (0, 1)
+HOUSEHOLD_EXTRA = (0, 1, 5)
+EXACT_BUDGET = 10_000
+"""States the bench lets the exact household model explore: with one extra glass and bottle it has
+6 831; with five, millions (it stops here, ``truncated``)."""
 CONTEXTS = 3
 TARGET_MS = 5.0
 TOLERANCE = 1e-9
@@ -146,12 +160,14 @@ PINNED = Pinned(
         ("mdp_solve_ms", "switches", 4): 0.0572, ("mdp_solve_ms", "switches", 6): 0.197,
         ("mdp_solve_ms", "switches", 8): 0.868, ("mdp_solve_ms", "switches", 10): 5.55,
         ("mdp_solve_ms", "switches", 12): 40.2,
-        ("mdp_solve_ms", "household", 0): 0.178, ("mdp_solve_ms", "household", 1): 25.0,
+        ("mdp_solve_ms", "household", 0): 0.178,
     },
 )
 """Fixed references of the growth metrics, keyed ``("ig_build_ms", N, A)``,
 ``("mdp_solve_ms", "switches", k)`` and ``("mdp_solve_ms", "household", extra)``: medians of
-one full run (and one ``--quick`` run for the quick cells) of this suite."""
+one full run (and one ``--quick`` run for the quick cells) of this suite. (The pinned household
+figure with one extra glass and bottle, 25.0 ms, was the solve of a space cut at the 4000-state
+budget; that case is now the whole exact space, with no pinned figure yet.)"""
 
 
 # -- the baseline and the comparison ------------------------------------------------------------
@@ -363,10 +379,40 @@ def household_mdp(extra: int, max_states: int | None = None):
 
 
 def measure_household(extra: int, reps: int, budget_s: float) -> tuple[float, dict]:
-    """Greg's DrinkWater (4.4) with ``extra`` more glasses and bottles on the table."""
-    mdp, state = household_mdp(extra)
-    ms, params = _solve_case(mdp, state, reps, budget_s)
-    return ms, {"domain": "household", "intention": "drink_water", "extra_glasses_bottles": extra, **params}
+    """Greg's DrinkWater (4.4) with ``extra`` more glasses and bottles on the table, the exact model
+    explored up to :data:`EXACT_BUDGET` states (NaN: the space passes it, no exact solve)."""
+    mdp, state = household_mdp(extra, max_states=EXACT_BUDGET)
+    t0 = CLOCK()
+    i = mdp.ensure(state)
+    first_ms = (CLOCK() - t0) * 1000
+    info = {"domain": "household", "intention": "drink_water", "extra_glasses_bottles": extra, "model": "exact",
+            "budget": EXACT_BUDGET, "state_variables": len(mdp.keys), "states": len(mdp.states),
+            "actions": len(mdp.action_ids), "truncated": mdp.truncated, "explore_ms": round(first_ms, 3),
+            "first_answer_ms": round(first_ms, 3)}
+    if mdp.truncated:
+        return math.nan, {**info, "lower_bound": True, "n": 0}
+    times = _repeat(mdp.solve, reps, budget_s)
+    return median(times), {**info, "value": float(mdp.v[i]), "n": len(times)}
+
+
+def measure_abstracted(extra: int, reps: int, budget_s: float) -> tuple[float, dict]:
+    """The same problem answered by its abstraction (parameters 9.3.1, abstract values 9.3.4)."""
+    from services.intention_recognition.abstraction import AbstractHumanMDP
+
+    firsts = []
+    for _ in range(3):
+        mdp, state = household_mdp(extra)
+        t0 = CLOCK()
+        ab = AbstractHumanMDP(mdp, mdp.abstraction_width)
+        value = ab.value(mdp.project(state))
+        firsts.append((CLOCK() - t0) * 1000)
+    models = list(ab.models.values())
+    times = _repeat(lambda: [m.solve() for m in models], reps, budget_s)
+    d = ab.describe()
+    return median(times), {"domain": "household", "intention": "drink_water", "extra_glasses_bottles": extra,
+                           "model": "abstracted", "states": ab.n_states, "models": d["models"], "width": d["width"],
+                           "candidates": d["candidates"], "truncated": d["truncated"], "value": value,
+                           "first_answer_ms": round(median(firsts), 3), "n": len(times)}
 
 
 # -- the suite ----------------------------------------------------------------------------------
@@ -424,8 +470,10 @@ def run(args) -> list[Result]:
         results.append(growth_result("mdp_solve_ms", ms, "ms", smallest=solve_base, smallest_is=f"{ks[0]} switches",
                                      pinned=PINNED, key=("mdp_solve_ms", "switches", k),
                                      params={**params, "clock": "thread_cpu"}))
-    house_base = None
+    house_base = states_base = None
     extras = HOUSEHOLD_EXTRA[:1] if quick else HOUSEHOLD_EXTRA
+    states_vs = f"the exact model with {extras[0]} extra glass and bottle"
+    exact: dict[int, tuple[float, dict]] = {}
     for extra in extras:
         ms, params = measure_household(extra, mdp_reps, mdp_budget)
         house_base = ms if house_base is None else house_base
@@ -433,6 +481,17 @@ def run(args) -> list[Result]:
                                      smallest_is=f"household drink_water with {extras[0]} extra glass and bottle",
                                      pinned=PINNED, key=("mdp_solve_ms", "household", extra),
                                      params={**params, "clock": "thread_cpu"}))
+        exact[extra] = (ms, params)
+        states_base = params["states"] if states_base is None else states_base
+        results.append(Result("mdp_states", params["states"], "states", baseline=states_base,
+                              params={**params, "clock": "thread_cpu", "baseline_is": states_vs}))
+    for extra in extras:
+        ms, params = measure_abstracted(extra, mdp_reps, mdp_budget)
+        ex_ms, ex = exact[extra]
+        params = {**params, "clock": "thread_cpu", "baseline_is": "the exact model of the same household"
+                  + (" (its states a lower bound; no exact solve)" if ex["truncated"] else "")}
+        results.append(Result("mdp_solve_ms", ms, "ms", baseline=None if math.isnan(ex_ms) else ex_ms, params=params))
+        results.append(Result("mdp_states", params["states"], "states", baseline=ex["states"], params=params))
     return results
 
 

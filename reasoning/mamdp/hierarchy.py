@@ -204,11 +204,32 @@ class Hierarchy:
         self.stats.seconds += time.perf_counter() - t0
         return Bound(space, model)
 
-    def _compile(self, space: Space, name: str, assisted: bool, start) -> CompiledModel:
+    def _unexplored(self, space: Space, name: str, assisted: bool) -> CompiledModel:
         costs = self.assist_costs() if assisted else None
         actions = build_actions(space, self.library, joint=self.joint if space.n > 1 else "none",
                                 assisted=assisted, assist_costs=costs)
-        model = CompiledModel(key=name, space=space, actions=actions, assisted=assisted)
+        return CompiledModel(key=name, space=space, actions=actions, assisted=assisted)
+
+    def prepare(self, slots: list[Slot]) -> None:
+        """Build what exploring the model of ``slots`` from any state needs before it explores: the
+        sub-models of its macros (9.4.3) and their macro tables small enough to be computed whole
+        (:data:`~.macros.FULL_SPAN`), the single-agent models of its conflict check and
+        ``expectedCost``. ``bind(slots, start=...)`` then only explores and solves the model itself.
+        The same models are built, with the same values, as by that ``bind`` alone."""
+        space = self.space(slots)
+        if len(slots) > 1 and self.check_conflicts:
+            self.check_conflict(space)
+        model = self._unexplored(space, self.mamdp_name(slots), False)
+        if len(slots) > 1 and self.goal_costs:
+            self._expected_cost_fn(space)
+        for a_idx, action in enumerate(model.actions):
+            if action.is_macro:
+                mm = self.macro_model(model, a_idx)
+                if mm is not None:
+                    mm.learn([])
+
+    def _compile(self, space: Space, name: str, assisted: bool, start) -> CompiledModel:
+        model = self._unexplored(space, name, assisted)
         model.compile_tests()
         rows = model.start_states() if start is None else start
         if not len(rows):

@@ -13,6 +13,10 @@ registry of planners). For a request it
   model if the state is new to it) and answers the plan of ``horizon`` policy steps
   (:func:`reasoning.mamdp.plan.to_shared_plan`).
 
+:meth:`MamdpInterface.prepare` builds the hierarchy of a domain's goals on a background thread
+(plan management calls it at start, with the scenario's agents); a request of a goal whose
+hierarchy is being built waits for it, so nothing is built twice.
+
 Problems raise :class:`RequestError` with the :class:`~schemas.enums.PlanErrorKind` to answer.
 The request's ``budget.max_seconds`` bounds the CPU time of a build; a build stopped by it keeps
 the sub-models it finished, so the next request goes on from there.
@@ -20,6 +24,7 @@ the sub-models it finished, so the next request goes on from there.
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
 from collections.abc import Mapping
@@ -32,6 +37,8 @@ from .compiled import TimeCap
 from .errors import ModelError
 from .plan import to_shared_plan
 from .policy import DEFAULT_HORIZON, MamdpPlanner
+
+log = logging.getLogger("reasoning.mamdp")
 
 
 class RequestError(ModelError):
@@ -73,6 +80,42 @@ class MamdpInterface:
         self._lock = threading.Lock()
         self._runs: dict[tuple, list[tuple[dict, list]]] = {}
         """Per (domain, goal id, agents): the last answer's steps as (state before, stack before)."""
+        self._ready: dict[tuple[str, str], threading.Event] = {}
+        """Per (domain, top model) being prepared: set once its background build is over."""
+
+    def prepare(self, domain, agents: list[str]) -> threading.Thread | None:
+        """Build, on a daemon thread, the hierarchy of every goal of ``domain`` whose task is a model
+        of its model file, for ``agents`` (those the file knows). Returns the thread (None: nothing
+        to build). A build error is logged; the first request then builds what is missing itself."""
+        try:
+            library = spec.load(domain.name)
+        except ModelError:
+            return None
+        agents = [a for a in agents if a in library.agents]
+        tops = sorted({g.task for g in domain.goals.values() if g.task in library.models})
+        if not agents or not tops:
+            return None
+        jobs = []
+        with self._lock:
+            for top in tops:
+                if (domain.name, top) not in self._ready:
+                    self._ready[(domain.name, top)] = threading.Event()
+                    jobs.append(top)
+        if not jobs:
+            return None
+
+        def build() -> None:
+            for top in jobs:
+                try:
+                    self.planner(domain.name, top).prepare(agents)
+                except Exception:   # the request builds it then, and answers the error if it is one
+                    log.exception("preparing the MAMDP hierarchy of %s/%s failed", domain.name, top)
+                finally:
+                    self._ready[(domain.name, top)].set()
+
+        thread = threading.Thread(target=build, name=f"mamdp-prepare-{domain.name}", daemon=True)
+        thread.start()
+        return thread
 
     def planner(self, domain_name: str, top: str) -> MamdpPlanner:
         key = (domain_name, top)
@@ -131,6 +174,9 @@ class MamdpInterface:
             raise RequestError(PlanErrorKind.UNKNOWN_GOAL,
                                f"unknown goal '{request.goal}' (goals of {domain.name}: {sorted(domain.goals)})")
         planner = self.planner(domain.name, goal.task)
+        ready = self._ready.get((domain.name, goal.task))
+        if ready is not None:
+            ready.wait()        # its background build (prepare): built once, not twice at once
         library = planner.library
         unknown = [a for a in request.agents if a not in library.agents]
         if unknown:

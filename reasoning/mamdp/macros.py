@@ -309,14 +309,16 @@ class MacroModel:
         t.count = np.searchsorted(k, np.arange(span), side="right") - t.start
         t.codes, t.live, t.cost, t.bad, t.full = np.arange(span, dtype=np.int64), live, cost, bad, True
 
-    def _learn(self, codes: np.ndarray) -> None:
+    def learn(self, codes) -> None:
+        """Compute the outcomes of the key ``codes`` not known yet (every key at the first call when
+        there are at most :attr:`full_span` of them)."""
         t = self.table
         if t.full:
             return
         if not len(t.codes) and (int(np.prod(self.radix)) if len(self.radix) else 1) <= self.full_span:
             self._learn_all()
             return
-        new = np.setdiff1d(np.unique(codes), t.codes, assume_unique=True)
+        new = np.setdiff1d(np.unique(np.asarray(codes, dtype=np.int64)), t.codes, assume_unique=True)
         if not len(new):
             return
         live, cost, k, newvals, p = self.key_outcomes(self.decode(new))
@@ -355,7 +357,7 @@ def batch_outcomes(states: np.ndarray, jobs: list[tuple["MacroModel", np.ndarray
     empty = np.zeros(0, dtype=np.int64)
     if not len(codes):
         return empty, empty, np.zeros((0, states.shape[1]), dtype=np.int64), np.zeros(0), np.zeros(0)
-    mm0._learn(codes)
+    mm0.learn(codes)
     kpos = codes if t.full else np.searchsorted(t.codes, codes)
     app = np.flatnonzero(t.live[kpos])
     kp = kpos[app]

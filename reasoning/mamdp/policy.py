@@ -100,6 +100,11 @@ class MamdpPlanner:
             return [Slot(self.top, {agent_param: agents[0]}, 0)]
         return [Slot(self.top, {agent_param: a}, i + 1) for i, a in enumerate(agents)]
 
+    def prepare(self, agents: list[str]) -> None:
+        """Build the hierarchy below the top model for ``agents`` (:meth:`Hierarchy.prepare`), so that
+        :meth:`solve` from a state only explores and solves the top model."""
+        self.hierarchy.prepare(self.top_slots(list(agents)))
+
     def solve(self, state: RealState, agents: list[str]) -> Bound:
         """The top model for ``agents``, explored from ``state`` (again if ``state`` is new to it).
 

@@ -78,6 +78,8 @@ class PlanManagementService(Service):
                       robot=sc.agents.robot.id, humans=[h.id for h in sc.agents.humans],
                       planner=self._planner(plan_settings.planner), settings=plan_settings, modality=sc.modality,
                       seed=sc.seed)
+            # the MAMDP's hierarchy is built in the background from now on (the first goal waits for it)
+            self.planners.prepare(plan_settings.planner, kw["domain_ref"], [kw["robot"], *kw["humans"]])
             teacher = sc.teacher_settings(loaded.domain)
             if teacher.enabled:  # the teacher of chapter 10 (services/plan_management/teacher.py)
                 from .teacher import TeachingPlanManager, knowledge_from_db

@@ -3,7 +3,8 @@
 A thin wrapper of :class:`reasoning.mamdp.interface.MamdpInterface`: it loads the request's domain
 file (cached) and turns the interface's :class:`~reasoning.mamdp.interface.RequestError` into the
 :class:`~schemas.plans.PlanError` that :class:`~services.plan_management.planners.PlannerServer`
-sends back. See ``docs/mamdp.md``.
+sends back. :meth:`MamdpPlanner.prepare` starts building a domain's hierarchy in the background.
+See ``docs/mamdp.md``.
 """
 
 from __future__ import annotations
@@ -35,6 +36,15 @@ class MamdpPlanner:
                 loaded = self._load(name)
                 self._domains[name] = loaded[0] if isinstance(loaded, tuple) else loaded
             return self._domains[name]
+
+    def prepare(self, domain: str, agents: list[str]):
+        """Build the hierarchy of ``domain``'s goals for ``agents`` in the background (at plan
+        management start, so the first goal does not pay the build; a goal arriving before it is
+        ready waits for it). Returns the building thread, or None."""
+        try:
+            return self.interface.prepare(self.domain(domain), agents)
+        except (FileNotFoundError, ValueError):
+            return None          # the first request answers the error
 
     def plan(self, request: PlanRequest) -> SharedPlan:
         from .planners import PlannerError

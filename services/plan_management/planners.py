@@ -134,6 +134,16 @@ class PlannerServer:
         for name in self.planners:
             bus.queryable(f"planner/{name}", self.handle, worker=self._worker)
 
+    def prepare(self, name: str, domain: str, agents: list[str]) -> None:
+        """Let planner ``name`` start building what its first request on ``domain`` needs, in the
+        background, if it can (``prepare(domain, agents)``: the MAMDP's hierarchy)."""
+        prepare = getattr(self.planners.get(name), "prepare", None)
+        if prepare is not None:
+            try:
+                prepare(domain, agents)
+            except Exception:
+                log.exception("planner %s could not prepare %s", name, domain)
+
     def close(self) -> None:
         if self._worker is not None:
             self._worker.stop()

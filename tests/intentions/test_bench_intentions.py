@@ -16,7 +16,8 @@ import pytest
 from hri.bench import intentions as bench
 
 ROOT = Path(__file__).resolve().parents[2]
-METRICS = {"ig_build_ms", "ig_update_ms", "ig_update_target_ratio", "ig_update_max_abs_diff", "mdp_solve_ms"}
+METRICS = {"ig_build_ms", "ig_update_ms", "ig_update_target_ratio", "ig_update_max_abs_diff", "mdp_solve_ms",
+           "mdp_states"}
 
 
 def test_quick_run_through_the_cli_reports_every_metric(tmp_path):
@@ -67,10 +68,24 @@ def test_quick_run_through_the_cli_reports_every_metric(tmp_path):
         k = r["params"]["state_variables"]
         assert r["baseline"] == pytest.approx(bench.PINNED.values[("mdp_solve_ms", "switches", k)], rel=1e-6)
     # the household MDP has its own growth base and reference, not the two-switch domain's
-    (house,) = [r for r in solves if r["params"]["domain"] == "household"]
+    (house,) = [r for r in solves if r["params"]["domain"] == "household" and r["params"]["model"] == "exact"]
     assert house["params"]["states"] > 10 and house["params"]["growth"] == pytest.approx(1.0)
     assert house["params"]["growth_vs"].startswith("household")
     assert house["baseline"] == pytest.approx(bench.PINNED.values[("mdp_solve_ms", "household", 0)], rel=1e-6)
+    # the abstraction of the same household: the same value, its own states and solve time
+    (abst,) = [r for r in solves if r["params"]["domain"] == "household" and r["params"]["model"] == "abstracted"]
+    assert abst["params"]["value"] == pytest.approx(house["params"]["value"], abs=1e-9) and abst["params"]["value"] > 0
+    assert abst["value"] > 0 and abst["params"]["first_answer_ms"] > 0 and abst["params"]["models"] >= 1
+    states = {r["params"]["model"]: r["value"] for r in results if r["metric"] == "mdp_states"}
+    assert states == {"exact": house["params"]["states"], "abstracted": abst["params"]["states"]}
+
+
+def test_an_exact_household_past_the_budget_is_reported_truncated(monkeypatch):
+    """A space that passes the bench's budget has a lower bound of states and no exact solve."""
+    monkeypatch.setattr(bench, "EXACT_BUDGET", 300)
+    ms, params = bench.measure_household(1, reps=3, budget_s=0.1)
+    assert math.isnan(ms) and params["truncated"] and params["lower_bound"]
+    assert params["states"] >= 300 and params["model"] == "exact"
 
 
 def test_the_comparison_catches_a_wrong_posterior():
