@@ -199,6 +199,9 @@ class MacroModel:
         self.full_span = full_span
         self.key_cols = list(dict.fromkeys(c for r in child.by_real for c in parent.by_real.get(r, [])))
         self.radix = np.array([len(parent.variables[c].values) for c in self.key_cols], dtype=np.int64)
+        self._weights = np.concatenate((np.cumprod(self.radix[::-1])[::-1][1:], [1])).astype(np.int64) \
+            if len(self.radix) else np.zeros(0, dtype=np.int64)
+        """Mixed-radix weights of the key columns (the first the most significant)."""
         native = sorted(range(len(self.key_cols)), key=lambda k: self.key_cols[k])
         self._native = native if native != list(range(len(self.key_cols))) else None
         self.ecols = tuple(sorted(c for r, cs in child.by_real.items() if r in parent.by_real for c in cs))
@@ -224,10 +227,8 @@ class MacroModel:
 
     def codes(self, states: np.ndarray, rows: np.ndarray | None = None) -> np.ndarray:
         """The key code of each state (of ``states[rows]`` with ``rows``)."""
-        code = np.zeros(len(states) if rows is None else len(rows), dtype=np.int64)
-        for k, c in enumerate(self.key_cols):
-            code = code * self.radix[k] + (states[:, c] if rows is None else states[rows, c])
-        return code
+        keys = states[:, self.key_cols] if rows is None else states[np.ix_(rows, self.key_cols)]
+        return keys @ self._weights
 
     def decode(self, codes: np.ndarray) -> np.ndarray:
         out = np.empty((len(codes), len(self.key_cols)), dtype=np.int64)

@@ -204,6 +204,11 @@ class Space:
                         self.compat[(a, b)] = np.array([[bool(x & y) for y in vb.images] for x in va.images], dtype=bool)
         self._slot_spaces: list[Space | None] = [None] * self.n
         self._singles = [self._single_maps(i) for i in range(self.n)]
+        self._compat_checks = [(k, m) for k, m in self.compat.items() if not m.all()]
+        """What :meth:`congruent` checks: the pairs with incompatible values, the MAMDP columns
+        with a value some agent's model cannot represent (the others always pass)."""
+        self._single_checks = [(col, table >= 0) for i in range(self.n) if self.n > 1
+                               for col, table in self._singles[i] if (table < 0).any()]
         self.table = {v.name: (i, v.values) for i, v in enumerate(self.variables)}
 
     # -- names ------------------------------------------------------------------------------------
@@ -276,12 +281,10 @@ class Space:
     def congruent(self, states: np.ndarray) -> np.ndarray:
         """Not incongruent (9.4.4) and representable in every agent's model."""
         ok = np.ones(len(states), dtype=bool)
-        for (a, b), m in self.compat.items():
+        for (a, b), m in self._compat_checks:
             ok &= m[states[:, a], states[:, b]]
-        if self.n > 1:
-            for i in range(self.n):
-                for col, table in self._singles[i]:
-                    ok &= table[states[:, col]] >= 0
+        for col, mask in self._single_checks:
+            ok &= mask[states[:, col]]
         return ok
 
     # -- codes ---------------------------------------------------------------------------------------
