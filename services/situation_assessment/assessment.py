@@ -264,24 +264,28 @@ class SituationAssessment(PerspectiveTaking):
                          perceived_attributes=perceived_attrs, hidden_places=hidden)
 
     def _facts(self, raw: dict[tuple[str, str], Value], t: float) -> list[Fact]:
-        out: list[Fact] = []
+        """The frame's facts in ``raw``'s order. A fact whose value (and value type) holds from the
+        last frame is the last frame's object, ``since`` kept; only the changed ones are built (about
+        15 of 4 800 per tick at 200 entities and 5 humans, issue 19), so the loop does one lookup
+        per key and reuses ``raw``'s key tuples."""
+        prev = self._since
+        get = prev.get
         new_since: dict[tuple[str, str], Fact] = {}
         changed: list[Fact] = []
-        for (s, p), v in raw.items():
-            old = self._since.get((s, p))
-            if old is not None and old.value == v and type(old.value) is type(v):
-                f = old
-            else:
+        since = max(t, 0.0)
+        for key, v in raw.items():
+            f = get(key)
+            if f is None or (fv := f.value) != v or type(fv) is not type(v):
+                p = key[1]
                 obs = self._obs_cache.get(p)
                 if obs is None:
                     obs = self._obs_cache[p] = self._observability.get(base_predicate(p), Observability.FULLY)
-                f = Fact(subject=s, predicate=p, value=v, model="robot", observability=obs, since=max(t, 0.0))
+                f = Fact(subject=key[0], predicate=p, value=v, model="robot", observability=obs, since=since)
                 changed.append(f)
-            new_since[(s, p)] = f
-            out.append(f)
-        self.since_changes = (changed, [k for k in self._since.keys() - new_since.keys()])
+            new_since[key] = f
+        self.since_changes = (changed, [k for k in prev.keys() - new_since.keys()])
         self._since = new_since
-        return out
+        return list(new_since.values())
 
     # -- a restart (docs/reliability.md, State across restarts) ------------------------------------
     def state(self) -> dict:
