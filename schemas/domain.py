@@ -227,6 +227,10 @@ class RecognitionSettings(Strict):
                                        "stopped there (detection of an action the intentions do not favour).")
     reach_extension: float = Field(
         default=0.1, ge=0, description="Metres beyond its rest extension a hand must be from the body to be reaching out.")
+    surface_reach: bool = Field(
+        default=False, description="A hand action on a furniture top (or a place standing for one) is performed only while "
+                                   "the arm reaches out (reach_extension): where people stand close to a work surface the "
+                                   "hand at rest hovers over its edge (the brackets domain, 9.6).")
     discount: float = Field(default=0.8, gt=0, lt=1, description="Discount factor of the human MDPs (4.2.2).")
     reward: float = Field(default=1000.0, gt=0, description="Reward of reaching an intention's goal (4.4.3).")
     horizon: int = Field(default=6, ge=0, description="Policy steps simulated to find a future divergent fact (4.3.1).")

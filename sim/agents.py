@@ -101,6 +101,7 @@ class Agent:
         path = PathFollower(self.xy, waypoints, self.walk_speed, self.accel)
         path.v = max(0.0, v0)
         self.hand_free = True
+        self.walking_to = tuple(waypoints[-1]) if waypoints else None  # where he will stand (WorldState.approach)
         while not path.done:
             first = path.points[min(len(path.points) - 1, 1)]
             heading = yaw_to(self.xy, first) if path.s == 0 else None

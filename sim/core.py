@@ -182,7 +182,7 @@ class Simulator:
                 and msg.state.value == "succeeded":  # type: ignore[attr-defined]
             for t in getattr(msg, "postconditions", ()):
                 if t.predicate not in PHYSICAL and ":" not in t.predicate and \
-                        (t.subject in self.state.attributes or t.subject in self.state.objects):
+                        self.state.attribute_holder(t.subject) is not None:
                     self._set_attribute(t.subject, t.predicate, t.value)
 
     def request(self, template: str, msg: Message) -> None:
@@ -220,7 +220,7 @@ class Simulator:
             ground = []
         for s, p, v in ground:
             posts.append(Triple(subject=str(s), predicate=str(p), value=v))
-            if p not in PHYSICAL and (str(s) in self.state.attributes or str(s) in self.state.objects):
+            if p not in PHYSICAL and self.state.attribute_holder(str(s)) is not None:
                 self._set_attribute(str(s), str(p), v)
         observers = self._observers(agent)
         self._actions.append(DetectedAction(
@@ -230,6 +230,7 @@ class Simulator:
         ))
 
     def _set_attribute(self, entity: str, predicate: str, value: Value) -> None:
+        entity = self.state.attribute_holder(entity) or entity  # a location: its furniture's attribute
         if entity in self.state.objects:
             self.state.objects[entity].attributes[predicate] = value
         else:
@@ -263,7 +264,19 @@ class Simulator:
                         break
             if name in b:
                 used.add(b[name])
-        return {k: v for k, v in b.items() if k in action.parameters}
+        # A variable the preconditions bind to where the actor stands ([$agent, isAt, $surface] of the
+        # brackets domain's fix) is the place he is at: the postconditions name it.
+        where: dict[str, str] = {}
+        named = {action.target[1:]} | {t[1:] for post in action.postconditions for t in post
+                                       if isinstance(t, str) and t.startswith("$")}
+        for cond in action.preconditions:
+            if isinstance(cond, list) and len(cond) == 3 and cond[1] == "isAt" and isinstance(cond[0], str) \
+                    and b.get(cond[0].lstrip("$")) == agent.id and isinstance(cond[2], str) \
+                    and cond[2].startswith("$") and cond[2][1:] not in b and cond[2][1:] in named:
+                loc = self.state.location_of(agent.xy)
+                if loc:
+                    where[cond[2][1:]] = loc
+        return {**{k: v for k, v in b.items() if k in action.parameters}, **where}
 
     def _observers(self, actor) -> list[str]:
         room = self.state.room_of(actor.xy) or getattr(actor, "last_room", None)

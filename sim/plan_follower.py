@@ -8,11 +8,17 @@ depend on tuned timings:
   held. He waits ``delay`` seconds (default 0.5), checks it is still his next node (a replan may
   have changed the plan), and does it with the matching motion: ``take`` (a take), ``throw`` (an
   ``act throw`` into the bin), ``place``, a ``give`` to the robot (he holds it out until the
-  gripper takes it) or to another human; any other action of the domain is an ``act`` at its
-  target;
+  gripper takes it) or to another human; an action observed on the body (``move``) is a walk to
+  its target, ending inside the location (the move's ``isAt``, as the robot's move does); one
+  that puts an object he holds at his place (the brackets domain's ``fix``) is a ``place`` of it
+  there; any other action of the domain is an ``act`` at its target (``clean``,
+  ``glue``: the hand on the surface he stands at);
 * a joint node in which the robot gives him an object starts when the task executor runs it
   (``running``): he takes the object from the robot's hand (7.5);
 * ``nodes: N`` stops after N nodes: "he stops doing his part" (8.5);
+* a node he did is not done again while the plan still shows it as his next one (intention
+  recognition has not inferred it yet); once the plan moves on, the same action later in his
+  stream is a new node (the brackets domain's second ``move`` to his surface, after a handover);
 * the step ends when the plan has ended (succeeded, failed, abandoned): a replan may give him more
   to do while it runs; it fails after ``timeout`` seconds in a row with nothing to do.
 
@@ -60,8 +66,31 @@ def next_node(plan: SharedPlan, human: str, robot: str, done: set[tuple]) -> Pla
     return None
 
 
-def substep(node: PlanNode, human: str, robot: str, domain) -> tuple[Step, str]:
-    """The timeline step that does ``node`` as ``human``, and the target it acts on."""
+def _first_remaining(plan: SharedPlan, human: str) -> PlanNode | None:
+    """The first node of his stream that has not succeeded."""
+    stream = next((s for s in plan.streams if s.agent == human), None)
+    return next((n for n in stream.nodes if n.state is not TaskState.SUCCEEDED), None) if stream else None
+
+
+def _puts_down(action, p: dict, state, human: str) -> str | None:
+    """The object he holds that ``action`` puts at a place (``[$bracket, isAt, $surface]`` of the
+    brackets domain's fix), or None."""
+    if action is None or state is None:
+        return None
+    for post in action.postconditions:
+        s, pred, v = post
+        if pred == "isAt" and isinstance(s, str) and s.startswith("$") and isinstance(v, str) and v.startswith("$") \
+                and v[1:] not in p and state.holds(human, p.get(s[1:])):
+            return p.get(s[1:])
+    return None
+
+
+def substep(node: PlanNode, human: str, robot: str, domain, state=None) -> tuple[Step, str]:
+    """The timeline step that does ``node`` as ``human``, and the target it acts on.
+
+    ``state`` (the simulator's :class:`~sim.state.WorldState`), when given, tells where he stands:
+    an action whose target the preconditions bind to his place (fix: the surface he is at) acts on
+    it, and one that puts an object he holds there is a ``place`` of it."""
     p = node.parameters
     action = domain.actions.get(node.task)
     if node.task == "give":
@@ -81,6 +110,13 @@ def substep(node: PlanNode, human: str, robot: str, domain) -> tuple[Step, str]:
     target = None
     if action is not None and action.target.startswith("$"):
         target = p.get(action.target[1:])
+        if target is None and state is not None and human in state.agents:
+            target = state.location_of(state.agents[human].xy)  # bound by [$agent, isAt, $surface]
+    if action is not None and action.observation == "body" and target is not None:
+        return Step(do="walk_to", agent=human, action=node.task, target=target, parameters=dict(p)), target
+    put = _puts_down(action, p, state, human)
+    if put is not None and target is not None:
+        return Step(do="place", agent=human, object=put, target=target, action=node.task, parameters=dict(p)), target
     return Step(do="act", agent=human, action=node.task, target=target, object=p.get("object"),
                 parameters=dict(p)), target or ""
 
@@ -106,6 +142,9 @@ def motion(timeline: "Timeline", run: "StepRun", agent) -> Iterator[None]:
             return
         if plan is not None and plan.state in (PlanState.EXECUTING, PlanState.REPLANNING):
             seen_active = True
+        if plan is not None:  # a node he did counts as done until the plan shows it succeeded (or moves on)
+            first = _first_remaining(plan, agent.id)
+            done = {k for k in done if first is not None and _key(first) == k}
         node = next_node(plan, agent.id, robot, done) if plan is not None and plan.state is PlanState.EXECUTING else None
         if node is None:
             if step.timeout is not None and idle >= step.timeout - 1e-9:
@@ -121,11 +160,15 @@ def motion(timeline: "Timeline", run: "StepRun", agent) -> Iterator[None]:
         again = next_node(heard[1], agent.id, robot, done) if heard is not None else None
         if again is None or _key(again) != _key(node):
             continue  # the plan changed meanwhile
-        sub, target = substep(node, agent.id, robot, sim.domain)
+        sub, target = substep(node, agent.id, robot, sim.domain, sim.state)
         sub_run = StepRun(index=f"{run.index}.{count + 1}", step=sub)  # type: ignore[arg-type]
         sub_run.started = sim.time
         kind = sub.do
-        yield from getattr(timeline, f"_do_{kind}")(sub_run, agent, target or None)
+        if kind == "walk_to" and target in sim.state.locations:
+            # a move's effect is his isAt: like the robot's move, it ends inside the location
+            yield from timeline._walk_near(agent, target, reach=False, inside=True)
+        else:
+            yield from getattr(timeline, f"_do_{kind}")(sub_run, agent, target or None)
         sim.tell_action(sub_run, node.task, sim.time)
         done.add(_key(node))
         count += 1

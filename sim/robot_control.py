@@ -284,7 +284,9 @@ class RobotController:
         if c.kind is K.RELEASE:
             if r.holding is None:
                 raise SimError("the gripper holds nothing")
-            return self._release()
+            if c.target is not None and not st.holds(r.id, c.target):
+                raise SimError(f"the gripper does not hold {c.target}")
+            return self._release(c.target)
         if c.kind is K.HANDOVER:
             if c.target is not None:
                 if c.target not in st.agents:
@@ -322,14 +324,14 @@ class RobotController:
     def _grasp(self, c: RobotCommand) -> Iterator[None]:
         r = self.robot
         st = self.sim.state
-        if r.holding is not None:
-            raise SimError(f"the gripper already holds {r.holding}")
+        if c.target is not None and st.holds(r.id, c.target):
+            raise SimError(f"the gripper already holds {c.target}")
         if c.target is not None:
             if c.target not in st.objects:
                 raise SimError(f"'{c.target}' is not a movable object")
             cand = c.target
         else:
-            near = sorted((st.holder_distance(r, o), o) for o in st.objects)
+            near = sorted((st.holder_distance(r, o), o) for o in st.objects if not st.holds(r.id, o))
             cand = near[0][1] if near else None
         if cand is None or st.holder_distance(r, cand) > GRASP_DISTANCE:
             d = st.holder_distance(r, cand) if cand else float("inf")
@@ -343,15 +345,17 @@ class RobotController:
         st.attach(cand, r)
         r.hand_free = False
 
-    def _release(self) -> Iterator[None]:
+    def _release(self, target: str | None = None) -> Iterator[None]:
+        """Let go of ``target`` (default: the object in the grip); it passes to a human whose hand
+        touches it, else it lands on what is below."""
         r = self.robot
         st = self.sim.state
         yield from r.wait(0.3, self.sim.dt)
-        oid = r.holding
+        oid = target or r.holding
         assert oid is not None
         scene = self.sim.scene
         for h in st.humans.values():
-            if h.present and h.holding is None and scene.touching(f"{h.id}.right_hand", [oid], CONTACT_DISTANCE):
+            if h.present and scene.touching(f"{h.id}.right_hand", [oid], CONTACT_DISTANCE):
                 st.attach(oid, h)
                 return
         st.drop(oid)

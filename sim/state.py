@@ -18,6 +18,10 @@ from .agents import Agent, Human, Robot
 from .geometry import Footprint, Vec2, Vec3, dist2, dist3, plan_path
 from .scene import Scene, shape_extents
 
+SPOT_CLEARANCE = 1.0
+"""Metres between the spot a move to a location picks and another agent (standing or walking there):
+two bodies (0.3 m each) and the safety distance of the robot's arm (0.3 m, 7.3) with a margin."""
+
 
 class SimError(Exception):
     """A timeline step or robot command that cannot be done; the text says why."""
@@ -73,6 +77,20 @@ class WorldState:
             if o.container:
                 self.open[o.id] = o.open if o.openable else True
         self._place_initial()
+
+    def attribute_holder(self, entity: str) -> str | None:
+        """The entity that carries ``entity``'s non-physical attributes, or None if none does.
+
+        An object or a piece of furniture carries its own. A location standing for a piece of
+        furniture (``Location.furniture``) is that furniture for its attributes: the brackets domain
+        names a work surface by its location ``surface1``, whose furniture ``work_surface1`` has the
+        ``status``."""
+        if entity in self.objects or entity in self.attributes:
+            return entity
+        loc = self.locations.get(entity)
+        if loc is not None and loc.furniture is not None and loc.furniture in self.attributes:
+            return loc.furniture
+        return None
 
     # -- initial placement ------------------------------------------------------------------
     def half_height(self, oid: str) -> float:
@@ -244,6 +262,11 @@ class WorldState:
             # a move to a location ends inside it (its isAt), at the side of its furniture nearest the agent
             loc = self.locations[base]
             ok = [p for p in cands if dist2(p, loc.position) <= loc.radius - 0.1] or cands
+            # not where another agent stands or is walking to (two agents meeting at the table for a
+            # handover would stand in each other's way: the robot pauses for safety, 7.3)
+            taken = [q for a in self.agents.values() if a is not agent
+                     for q in (a.xy, getattr(a, "walking_to", None)) if q is not None]
+            ok = [p for p in ok if all(dist2(p, q) >= SPOT_CLEARANCE for q in taken)] or ok
         else:
             ok = cands
         pool = ok or cands or [fp.nearest_outside(agent.xy, margin)]
@@ -336,19 +359,48 @@ class WorldState:
         for oid in self.objects:
             upd(oid)
 
-    def attach(self, oid: str, agent: Agent) -> None:
+    def held_by(self, agent_id: str) -> list[str]:
+        """The objects ``agent_id`` holds, the one in his grip (``holding``, the last taken) first."""
+        agent = self.agents.get(agent_id)
+        held = [o for o, st in self.objects.items() if st.relation == "held" and st.parent == agent_id]
+        if agent is not None and agent.holding in held:
+            held.remove(agent.holding)
+            held.insert(0, agent.holding)
+        return held
+
+    def holds(self, agent_id: str, oid: str | None) -> bool:
+        st = self.objects.get(oid) if oid is not None else None
+        return st is not None and st.relation == "held" and st.parent == agent_id
+
+    def _let_go(self, oid: str) -> None:
+        """``oid`` leaves its holder's hand: his grip goes to what else he carries (or nothing)."""
         st = self.objects[oid]
-        if st.relation == "held" and st.parent in self.agents and st.parent != agent.id:
-            self.agents[st.parent].holding = None
+        if st.relation == "held" and st.parent in self.agents:
+            holder = self.agents[st.parent]
+            st.relation = "floor"  # out of the hand for held_by; the caller sets where it goes
+            if holder.holding == oid:
+                rest = self.held_by(holder.id)
+                holder.holding = rest[0] if rest else None
+            self._arrange(holder.id)
+
+    def _arrange(self, agent_id: str) -> None:
+        """The object in the grip at the hand, the others carried beside it (7 cm apart)."""
+        for k, o in enumerate(self.held_by(agent_id)):
+            self.objects[o].offset = (0.07 * k, 0.0, -0.02)
+
+    def attach(self, oid: str, agent: Agent) -> None:
+        """``oid`` goes into ``agent``'s hand. An agent may carry several objects (the brackets domain's
+        glue and a bracket, 9.6): the last taken is in his grip (``holding``), the others below it."""
+        st = self.objects[oid]
+        self._let_go(oid)
         st.relation, st.parent = "held", agent.id
-        st.offset = (0.0, 0.0, -0.02)
         agent.holding = oid
+        self._arrange(agent.id)
 
     def put(self, oid: str, position: Vec3, relation: str, parent: str | None) -> None:
         """Put an object down at ``position`` (its centre), resting on/in ``parent`` (None: floor)."""
         st = self.objects[oid]
-        if st.relation == "held" and st.parent in self.agents:
-            self.agents[st.parent].holding = None
+        self._let_go(oid)
         st.position = position
         st.relation, st.parent = relation, parent
         if parent in self.objects:

@@ -179,9 +179,9 @@ class Timeline:
         fn = getattr(self, f"_do_{step.do}")
         return fn(run, agent, target)
 
-    def _walk_near(self, agent, target: str, *, reach: bool = True) -> Iterator[None]:
+    def _walk_near(self, agent, target: str, *, reach: bool = True, inside: bool = False) -> Iterator[None]:
         dt = self.sim.dt
-        goal, face = self.sim.state.approach(agent, target, reach=reach)
+        goal, face = self.sim.state.approach(agent, target, reach=reach, inside=inside)
         if dist2(goal, agent.xy) > 0.02:
             agent.look_target = None
             yield from agent.walk(self.sim.state.path(agent, goal), dt)
@@ -222,8 +222,6 @@ class Timeline:
         oid = run.step.object or run.step.target
         if oid not in st.objects:
             raise SimError(f"'{oid}' is not a movable object")
-        if agent.holding is not None:
-            raise SimError(f"{agent.id} already holds {agent.holding}")
         obj = st.objects[oid]
         if obj.relation == "in" and obj.parent is not None and not st.open.get(obj.parent, True):
             raise SimError(f"{oid} is inside {obj.parent}, which is closed")
@@ -329,7 +327,7 @@ class Timeline:
         oid = run.step.object
         if oid is None:
             oid = agent.holding
-        if oid is None or agent.holding != oid:
+        if oid is None or not st.holds(agent.id, oid):
             raise SimError(f"{agent.id} does not hold {oid or 'anything'}")
         where = run.step.target
         if where is None:
@@ -367,7 +365,7 @@ class Timeline:
         container = run.step.target
         if container is None or container not in st.open:
             raise SimError(f"'{container}' is not a container")
-        if oid is None or agent.holding != oid:
+        if oid is None or not st.holds(agent.id, oid):
             raise SimError(f"{agent.id} does not hold {oid or 'anything'}")
         yield from self._walk_near(agent, container)
         if not st.open[container]:

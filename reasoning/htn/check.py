@@ -64,12 +64,15 @@ def detectability(domain: Domain) -> list[Undetectable]:
     for name in human_actions(domain):
         a = domain.actions[name]
         typ = a.parameters.get(a.target[1:])
-        if typ is None:
+        bound = any(isinstance(c, list) and a.target in c for c in a.preconditions)
+        if typ is None and not bound:
             out.append(Undetectable(name, f"target {a.target} has no type (not a parameter)", "geometry"))
             continue
-        kinds = set(ancestors(domain, typ)) if domain.types else {typ}
+        # a target the preconditions bind (the brackets domain's fix: [$agent, isAt, $surface]) is
+        # grounded by them; its type is whatever they bind, so the distance check below is skipped
+        kinds = (set(ancestors(domain, typ)) if domain.types else {typ}) if typ is not None else None
         measured = MEASURED[a.observation]
-        if not kinds & set(measured):
+        if kinds is not None and not kinds & set(measured):
             out.append(Undetectable(
                 name, f"a {a.observation} action on a {typ}: situation assessment measures no {a.observation} "
                       f"distance to a {typ} (only to {', '.join(measured)})", "geometry"))

@@ -24,10 +24,13 @@ class GroundedAction:
     name: str
     binding: tuple[tuple[str, object], ...]
     target: str | None
+    bound: tuple[tuple[str, object], ...] = ()
+    """Variables that are not parameters but the preconditions bind (``$surface`` of the brackets
+    domain's ``fix``, the place the agent stands at): its target and postconditions name them."""
 
     @property
     def bind(self) -> dict[str, object]:
-        return dict(self.binding)
+        return {**dict(self.bound), **dict(self.binding)}
 
     def parameters(self) -> dict[str, str]:
         return {k[1:]: str(v) for k, v in self.binding}
@@ -155,8 +158,10 @@ def ground(name: str, action: Action, actor: str, human: str, state: logic.State
     for b in bindings(action, state, entities, {actor: human}):
         params = {f"${p}": b[f"${p}"] for p in action.parameters}
         target = b.get(action.target)
+        named = {t for post in action.postconditions for t in post if isinstance(t, str)} | {action.target}
+        bound = tuple(sorted((k, v) for k, v in b.items() if k not in params and k in named))
         out.append(GroundedAction(action_id(name, action, params), name, tuple(sorted(params.items())),
-                                  None if target is None else str(target)))
+                                  None if target is None else str(target), bound))
     return out
 
 

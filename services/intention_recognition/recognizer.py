@@ -146,6 +146,8 @@ class HumanRecognizer:
         self.graph_builds = 0
         self.armed: dict[str, tuple[GroundedAction, float]] = {}
         self.blocked: dict[str, tuple[float, float, float]] = {}
+        self.reaching: set[str] = set()
+        """Blocked actions on a surface's top released with the arm at rest: they need a reach out."""
         self.selected_at: dict[str, float] = {}
         self.last_detected: tuple[str, float] | None = None
         self.warned: set[tuple] = set()
@@ -159,7 +161,7 @@ class HumanRecognizer:
         graph itself is rebuilt from it). Beliefs are not kept: belief management re-publishes
         them every tick."""
         def action(g: GroundedAction) -> list:
-            return [g.id, g.name, [list(b) for b in g.binding], g.target]
+            return [g.id, g.name, [list(b) for b in g.binding], g.target, [list(b) for b in g.bound]]
 
         warned = []
         for sig in self.warned:
@@ -174,14 +176,16 @@ class HumanRecognizer:
             "graph_key": _lists(self.graph_key),
             "armed": [[aid, action(g), t] for aid, (g, t) in self.armed.items()],
             "blocked": [[aid, list(p)] for aid, p in self.blocked.items()],
+            "reaching": sorted(self.reaching),
             "selected_at": dict(self.selected_at),
             "last_detected": list(self.last_detected) if self.last_detected else None,
         }
 
     def restore(self, state: dict) -> None:
         def action(a: list) -> GroundedAction:
-            gid, name, binding, target = a
-            return GroundedAction(gid, name, tuple((k, v) for k, v in binding), target)
+            gid, name, binding, target, *bound = a
+            return GroundedAction(gid, name, tuple((k, v) for k, v in binding), target,
+                                  tuple((k, v) for k, v in (bound[0] if bound else ())))
 
         self.counter = int(state.get("counter", 0))
         self.present = bool(state.get("present", True))
@@ -197,6 +201,7 @@ class HumanRecognizer:
         self.graph = None  # rebuilt at the next step, keeping ``blocked``
         self.armed = {aid: (action(a), t) for aid, a, t in state.get("armed", [])}
         self.blocked = {aid: tuple(p) for aid, p in state.get("blocked", [])}
+        self.reaching = set(state.get("reaching", ()))
         self.selected_at = {k: float(v) for k, v in state.get("selected_at", {}).items()}
         last = state.get("last_detected")
         self.last_detected = (last[0], float(last[1])) if last else None
@@ -369,6 +374,15 @@ class HumanRecognizer:
         get farther than ``sigma + leave_margin`` from the target.
         """
         s = self.settings
+        # A hand at rest beside a work surface is within sigma of its top (the brackets domain's clean,
+        # glue and fix, 9.6) and never leaves it: a blocked action on a surface's top is released when
+        # the arm is back at rest, and is then performed only by a hand that reaches out onto the top.
+        extended = self.tracker.extended(self.human)
+        for aid in [a for a in self.blocked if a in by_id and by_id[a].target in self.tracker.tops]:
+            if not extended:
+                del self.blocked[aid]
+                self.reaching.add(aid)
+        self.reaching = {aid for aid in self.reaching if aid in by_id and self._within(by_id[aid])}  # else: as before
         self.blocked = {aid: p0 for aid, p0 in self.blocked.items() if aid in by_id and self._within(by_id[aid])}
         for aid, (g, started) in list(self.armed.items()):
             if now - started > ARM_SECONDS:
@@ -380,12 +394,15 @@ class HumanRecognizer:
                 return self._performed(g, started, now, probs.get(aid, 0.0))
         if best is not None and selected:
             self.selected_at[best] = now
-        recent = [best] if best is not None and best not in self.blocked and \
+        waits = self.blocked.keys() | (self.reaching if not extended else set())
+        recent = [best] if best is not None and best not in waits and \
             now - self.selected_at.get(best, -math.inf) <= SELECTION_MEMORY else []
-        recent += [aid for aid in self._at_hand(by_id, probs, best) if aid not in recent]
+        recent += [aid for aid in self._at_hand(by_id, probs, best) if aid not in recent and aid not in waits]
         for aid in recent:
             g = by_id[aid]
             action = self.domain.actions[g.name]
+            if s.surface_reach and not extended and action.observation != "body" and g.target in self.tracker.tops:
+                continue  # a hand at rest beside the surface, not on it
             if self.last_detected and self.last_detected[0] == g.id and now - self.last_detected[1] < PENDING_SECONDS:
                 continue
             d = self.tracker.contact_distance(self.human, action.observation, g.target)
@@ -467,6 +484,7 @@ class HumanRecognizer:
         self.pending.append(Pending([tuple(x) for x in posts], now + PENDING_SECONDS))
         self.last_detected = (g.id, now)
         self.armed.clear()
+        self.reaching.discard(g.id)
         self.selected_at.clear()
         self.counter += 1
         return DetectedAction(

@@ -63,17 +63,19 @@ class PlanManagementService(Service):
 
     def setup(self, bus) -> None:
         super().setup(bus)
-        self.planners.serve(bus)
         from sim.loader import ScenarioError, load_scenario
 
         try:
             loaded = load_scenario(self.settings.scenario)
         except (ScenarioError, OSError) as exc:
+            self.planners.serve(bus)
             bus.diagnose(f"cannot load scenario '{self.settings.scenario}': {exc}", severity=Severity.ERROR)
             log.error("cannot load scenario %s: %s", self.settings.scenario, exc)
         else:
             sc = loaded.scenario
             plan_settings = sc.plan_settings(loaded.domain)
+            self.planners.add(plan_settings.planner)  # the planner the domain declares (brackets: mamdp), served too
+            self.planners.serve(bus)
             kw = dict(domain_ref=str(loaded.domain_path or sc.domain), entities=scenario_entities(loaded),
                       robot=sc.agents.robot.id, humans=[h.id for h in sc.agents.humans],
                       planner=self._planner(plan_settings.planner), settings=plan_settings, modality=sc.modality,

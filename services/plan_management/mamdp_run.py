@@ -185,6 +185,15 @@ class MamdpRun:
                 return False
         return True
 
+    def between_places(self, agents) -> list[str]:
+        """Agents the robot's state puts at no location (``isAt none``: walking from one to another).
+
+        The models know the agents only at their locations (9.6: the table and the surfaces), and
+        their steps are synchronous (9.4.4): a plan is asked for once every agent stands somewhere
+        (a replan after a deviation while the robot walks waits for its arrival)."""
+        state = self.pm.view.robot_state()
+        return [a for a in agents if str(state.get((a, "isAt"))).lower() == "none"]
+
     # -- re-querying the policy -----------------------------------------------------------------------
     def _state_mark(self, ex: PlanExecution) -> tuple:
         facts = tuple(sorted((s, p, str(v)) for (s, p), v in self.pm.view.robot_state().items()))

@@ -522,6 +522,11 @@ class PlanManager:
         if replan and g.plans - g.requeries > self.settings.max_replans:
             self._fail(g, f"gave up after {self.settings.max_replans} replans; last failure: {g.reason}", out)
             return
+        if reissue is None and self.mamdp.active:
+            moving = self.mamdp.between_places([self.robot, *self.view.present_humans()])
+            if moving:  # asked again at the next step, once they arrived
+                g.waiting = f"{', '.join(moving)} between two places: the policy is asked at a location"
+                return
         answer = reissue if reissue is not None else self.planner(self._request(g))
         if isinstance(answer, PlanError):
             rejected = answer.kind in (PlanErrorKind.UNKNOWN_GOAL, PlanErrorKind.BAD_REQUEST)

@@ -128,6 +128,12 @@ class PlannerServer:
         self._worker: Worker | None = None
         self.answered = 0
 
+    def add(self, name: str) -> None:
+        """Serve the registered planner ``name`` too (the one a domain's ``plan_management.planner``
+        declares), unless it is served already or unknown (then queried on ``planner/{name}``)."""
+        if name not in self.planners and name in REGISTRY:
+            self.planners[name] = REGISTRY[name]()
+
     def serve(self, bus) -> None:
         """Declare ``planner/{name}`` for every planner, answered on one planner thread."""
         self._worker = Worker(f"{bus.service}-planner")

@@ -13,7 +13,9 @@
 * distance classes of each human to each target, always emitted: ``greg distance:table close`` (body)
   and ``greg handDistance:glass medium`` (right hand), thresholds from the domain; the hand's distance
   to every other agent's hand too, ``greg handDistance:robot close`` (a give to the robot, 6.2.1);
-* the non-geometric attributes the simulator perceives (``isOpen``, ``capacity``, ...).
+* the non-geometric attributes the simulator perceives (``isOpen``, ``capacity``, ...); those the
+  world file gives a piece of furniture also under the id of a location standing for it
+  (``surface1 status cleaned`` for ``work_surface1``'s, the brackets domain).
 
 Visibility, seeing inside containers and reachability are ray casts against the pybullet model
 (:mod:`.perspective`, :mod:`.geometry`); reachability replaces the inverse kinematics of the
@@ -107,6 +109,13 @@ class SituationAssessment(PerspectiveTaking):
         self.scene = GeometryScene(world)
         self.locations = {loc.id: loc for loc in world.locations}
         self.location_of_furniture = {loc.furniture: loc.id for loc in world.locations if loc.furniture}
+        furniture = {f.id: f for f in world.furniture}
+        # A location standing for a piece of furniture names it for the attributes the world gives that
+        # furniture: the brackets domain's [surface1, status, cleaned] is work_surface1's status.
+        self.location_attributes: dict[str, tuple[str, tuple[str, ...]]] = {
+            loc.id: (loc.furniture, tuple(sorted(furniture[loc.furniture].attributes)))
+            for loc in world.locations
+            if loc.furniture in furniture and furniture[loc.furniture].attributes and loc.id != loc.furniture}
         self.rooms = [(r.id, [tuple(p) for p in r.polygon]) for r in world.rooms]
         self.trackers: dict[str, MotionTracker] = {}
         self._lost: set[str] = set()
@@ -256,6 +265,10 @@ class SituationAssessment(PerspectiveTaking):
             for k, v in e.attributes.items():
                 if k != "present":
                     raw[(tid, k)] = v
+        for lid, (fid, keys) in self.location_attributes.items():
+            for k in keys:
+                if (fid, k) in raw:
+                    raw[(lid, k)] = raw[(fid, k)]
         self._see_inside = self._inside_views(agents, visible, raw)
         perceived, perceived_attrs = self._perception(agents, visible, raw)
         self._remember_rest(objects, raw)

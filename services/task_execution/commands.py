@@ -96,16 +96,38 @@ def unmet_precondition(action: Action, binding: Mapping[str, str], state: Mappin
     A perception predicate (pairwise, ``[$object, isReachableBy:$agent, true]``) about an entity in
     ``unobserved`` (the robot does not perceive it now) is unknown rather than false: it does not
     fail the check, and the motion will tell (7.2.1: the robot acts on a model that may be faulty)."""
+    return check_preconditions(action, binding, state, unobserved)[0]
+
+
+def free_command_vars(action: Action, binding: Mapping[str, str]) -> list[str]:
+    """Variables the action's commands name that the request does not bind (``$surface`` of the
+    brackets domain's ``fix``: the surface the agent stands at, bound by the preconditions)."""
+    out: list[str] = []
+    for spec in action.commands:
+        terms = [spec.target, *spec.until_moved, *(t for pat in spec.on_failure for t in pat)]
+        for t in terms:
+            for m in VAR_IN_PREDICATE.finditer(t) if isinstance(t, str) else ():
+                var = f"${m.group(1)}"
+                if var not in binding and var not in out:
+                    out.append(var)
+    return out
+
+
+def check_preconditions(action: Action, binding: Mapping[str, str], state: Mapping[tuple[str, str], Value],
+                        unobserved: frozenset[str] | set[str] = frozenset()) -> tuple[str | None, dict]:
+    """:func:`unmet_precondition`, and the binding the preconditions extend ``binding`` to when they
+    hold (their other variables, e.g. ``$surface`` in ``[$agent, isAt, $surface]``, bound on the
+    robot's model: the first match, in the order of the preconditions)."""
     b: dict = dict(binding)
     for cond in action.preconditions:
         if isinstance(cond, Neq):
             x, y = (b.get(t, t) for t in cond.neq)
             if x == y:
-                return f"precondition {cond.neq[0]} != {cond.neq[1]} does not hold (both are {x})"
+                return f"precondition {cond.neq[0]} != {cond.neq[1]} does not hold (both are {x})", b
             continue
         if isinstance(cond, Not):
             if any(True for _ in logic.match_pattern(cond.not_, state, b)):
-                return f"precondition not {_show(cond.not_, b)} does not hold in the robot's model"
+                return f"precondition not {_show(cond.not_, b)} does not hold in the robot's model", b
             continue
         found = next(iter(logic.match_pattern(cond, state, b)), None)
         if found is None and logic.is_pairwise(cond[1]) and _term(cond[0], b) in unobserved \
@@ -116,6 +138,6 @@ def unmet_precondition(action: Action, binding: Mapping[str, str], state: Mappin
             have = state.get((s, p)) if not logic.is_var(s) else None
             why = f"the robot believes {s} {p} {have}" if have is not None else \
                 f"the robot's model has no ({s}, {p})"
-            return f"precondition {_show(cond, b)} does not hold: {why}"
+            return f"precondition {_show(cond, b)} does not hold: {why}", b
         b = found
-    return None
+    return None, b

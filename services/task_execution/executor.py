@@ -44,7 +44,8 @@ from schemas.tasks import FailureFact, TaskRequest, TaskStatus
 from schemas.ui import UiCommand
 from schemas.world import World
 
-from .commands import GroundCommand, TaskError, binding_of, ground_commands, unmet_precondition
+from .commands import (GroundCommand, TaskError, binding_of, check_preconditions, free_command_vars,
+                       ground_commands)
 from .geometry import SceneView, clearance
 from .handover import HUMAN_TO_ROBOT, ROBOT_TO_HUMAN, Handover, Planner, _pose
 
@@ -225,10 +226,20 @@ class TaskExecutor:
         for var, value in binding.items():
             if not (self.scene.known(value) or value == self.robot or value in self.scene.humans):
                 raise TaskError(f"task '{req.task_id}': {var[1:]} '{value}' is not an entity of the world")
-        commands = ground_commands(action.commands, binding)
+        free = free_command_vars(action, binding)
+        if free:  # bound by the preconditions when the task starts (fix: the surface the robot is at)
+            named = {v for cond in action.preconditions if isinstance(cond, (list, tuple))
+                     for term in cond for v in logic.term_vars(term)}
+            unbound = [v for v in free if v not in named]
+            if unbound:
+                raise TaskError(f"task '{req.name}': its commands name {', '.join(unbound)}, neither a parameter "
+                                "nor a variable of its preconditions")
+            commands = []
+        else:
+            commands = ground_commands(action.commands, binding)
         target = binding.get(action.target)
         run = TaskRun(req=req, action=action, binding=binding, commands=commands, target=target)
-        if any(c.kind == "joint" for c in commands):
+        if any(c.kind == "joint" for c in action.commands):
             giver, receiver = binding.get("$agent"), binding.get("$receiver")
             if self.robot == giver and receiver:
                 run.partner = receiver
@@ -283,10 +294,15 @@ class TaskExecutor:
             return  # the robot's model is not known yet: the task stays pending
         self.queue.pop(0)
         unobserved = {v for v in run.binding.values() if v not in self.perceived}
-        why = unmet_precondition(run.action, run.binding, self.state(), unobserved)
+        why, bound = check_preconditions(run.action, run.binding, self.state(), unobserved)
         if why is not None:
             self._end(run, TaskState.FAILED, f"{run.req.name}: {why}", out)
             return
+        if not run.commands:  # commands naming variables the preconditions bound
+            run.binding = {**bound, **run.binding}
+            run.commands = ground_commands(run.action.commands, run.binding)
+        if run.target is None and run.partner is None:  # a target bound by the preconditions (fix: the surface)
+            run.target = bound.get(run.action.target)
         self.active = run
         run.state = TaskState.RUNNING
         if run.target is not None and run.target != self.robot:

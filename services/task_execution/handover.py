@@ -228,9 +228,9 @@ class Handover:
             self.pending = None
         if advancement == "touching":
             if self.direction == ROBOT_TO_HUMAN and state is not None and state.holding == self.obj:
-                out.commands.append((K.RELEASE, {}))
+                out.commands.append((K.RELEASE, {"target": self.obj}))
                 self.pending = "release"
-            elif self.direction == HUMAN_TO_ROBOT and (state is None or state.holding is None):
+            elif self.direction == HUMAN_TO_ROBOT and (state is None or state.holding != self.obj):
                 out.commands.append((K.GRASP, {"target": self.obj}))
                 self.pending = "grasp"
             return

@@ -7,7 +7,11 @@
 #   move 1.0 / 3 s, take 0.9 / 1 s, clean 0.9 / 4 s, glue 0.9 / 2 s, fix 0.8 / 3 s,
 #   give (handover) 0.95 / 2 s.
 # The costs and durations below are the same (a test checks it), and so are the effects: the
-# flat model of that file is these actions (tests/mamdp/test_brackets_domain.py).
+# flat model of that file is these actions (tests/mamdp/test_brackets_domain.py). The robot's
+# commands (docs/executor.md): move_to the location; a step to the object, reach, grasp, retract to
+# take; a reach of the
+# surface's top and a retract to clean or glue; a reach, a release and a retract to fix (the
+# bracket stays on the surface); give is the handover (joint).
 # Conventions as in household.yaml: isAt is a location or the holding agent. A work surface is
 # named by its location id (surface1 .. surface3), which carries its status.
 name: brackets
@@ -76,6 +80,8 @@ actions:
     postconditions:
       - [$agent, isAt, $location]
     phrase: go to {location}
+    commands:
+      - {kind: move_to, target: $location}
   take:
     parameters: {agent: agent, object: item}
     target: $object
@@ -88,6 +94,16 @@ actions:
     postconditions:
       - [$object, isAt, $agent]
     phrase: take {object}
+    commands:
+      - {kind: move_to, target: $object}   # a step up to it, inside the location (the table is 1.2 m long)
+      - kind: reach
+        target: $object
+        on_failure: [[$object, "unreachableBy:$agent", true]]
+        until_moved: [$agent, $object]
+      - kind: grasp
+        target: $object
+        on_failure: [[$object, isAt, unknown]]
+      - {kind: retract}
   clean:
     parameters: {agent: agent, surface: location}
     target: $surface
@@ -100,6 +116,12 @@ actions:
     postconditions:
       - [$surface, status, cleaned]
     phrase: clean {surface}
+    commands:   # the hand wipes the top of the surface's furniture (the location stands for it)
+      - kind: reach
+        target: $surface
+        on_failure: [[$surface, "unreachableBy:$agent", true]]
+        until_moved: [$agent]
+      - {kind: retract}
   glue:
     parameters: {agent: agent, surface: location}
     target: $surface
@@ -113,9 +135,15 @@ actions:
     postconditions:
       - [$surface, status, glued]
     phrase: apply glue to {surface}
+    commands:   # the hand holding the glue over the surface
+      - kind: reach
+        target: $surface
+        on_failure: [[$surface, "unreachableBy:$agent", true]]
+        until_moved: [$agent]
+      - {kind: retract}
   fix:
     parameters: {agent: agent, bracket: bracket}
-    target: $bracket
+    target: $surface   # where the hand goes (the bracket is in it): what intention recognition observes
     observation: hand
     cost: 3.0
     duration: 3.0
@@ -127,6 +155,13 @@ actions:
       - [$surface, status, completed]
       - [$bracket, isAt, $surface]
     phrase: fix {bracket}
+    commands:   # $surface: where the robot stands, bound by the preconditions when the task starts
+      - kind: reach
+        target: $surface
+        on_failure: [[$surface, "unreachableBy:$agent", true]]
+        until_moved: [$agent]
+      - {kind: release, target: $bracket}   # the bracket (not the glue it may also hold) stays on the top
+      - {kind: retract}
   give:
     parameters: {agent: agent, object: item, receiver: agent}
     target: $receiver
@@ -143,6 +178,8 @@ actions:
     postconditions:
       - [$object, isAt, $receiver]
     phrase: give {object} to {receiver}
+    commands:
+      - {kind: joint}   # a handover, robot -> human or human -> robot (7.5)
 
   # Greg's drink of 9.7.1 (as in household.yaml: a bottle fills the glass, one drinks from it) and
   # his long unrelated intention (reading the manual on the shelf). None of them is in the MAMDP
@@ -225,6 +262,9 @@ recognition:
   delta1: 0.5
   delta2: 0.25
   max_states: 4000
+  # standing at a work surface, a hand at rest hovers over its edge (7 cm from its top, measured in
+  # the simulator): clean, glue and fix are the hand reaching out onto it
+  surface_reach: true
 
 # Task monitoring (9.7.1; the thesis gives no figures): an intention expected to take at most
 # 60 s (a drink of water) is a momentary interruption, tolerated for 90 s; a longer one is an

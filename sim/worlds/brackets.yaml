@@ -1,5 +1,8 @@
 # The brackets workshop of thesis 9.6 (figure 9.1): four locations, a table and three work
-# surfaces. Three brackets and the one glue bottle start on the table. The MAMDP models
+# surfaces. Three brackets and the one glue bottle start on the table, along its middle line
+# (reached from either long side: nobody walks around the table, out of its location, between a
+# bracket and the glue), 0.33 m apart (more than intention recognition's sigma and leave margin:
+# a hand on its way to one is not taking its neighbour). The MAMDP models
 # (reasoning/mamdp/models/brackets.yaml) name a work surface by its location id (surface1 ..
 # surface3): the location's furniture (work_surface1 ..) carries its status (none, cleaned,
 # glued, completed). Greg's drink (a bottle and a glass on the counter, the DrinkWater intention
@@ -14,7 +17,7 @@ locations:
   - {id: table, position: [4.0, 3.0], radius: 1.0, furniture: work_table}
   - {id: surface1, position: [1.2, 1.2], radius: 0.9, furniture: work_surface1}
   - {id: surface2, position: [1.2, 4.8], radius: 0.9, furniture: work_surface2}
-  - {id: surface3, position: [6.8, 1.2], radius: 0.9, furniture: work_surface3}
+  - {id: surface3, position: [4.0, 0.8], radius: 0.9, furniture: work_surface3}   # no way between two surfaces crosses the table's location
   - {id: counter, position: [6.8, 4.8], radius: 0.8, furniture: drinks_counter}
   - {id: shelf, position: [4.0, 5.4], radius: 0.5, furniture: manual_shelf}
 furniture:
@@ -41,7 +44,7 @@ furniture:
   - id: work_surface3
     type: work_surface
     shape: {kind: box, size: [0.9, 0.6, 0.9]}
-    position: [6.8, 1.2, 0.0]
+    position: [4.0, 0.8, 0.0]
     surface: true
     color: [0.6, 0.6, 0.65, 1]
     attributes: {status: none}
@@ -61,22 +64,22 @@ objects:
   - id: bracket1
     type: bracket
     shape: {kind: box, size: [0.12, 0.04, 0.08]}
-    at: {on: work_table, offset: [-0.35, 0.15]}
+    at: {on: work_table, offset: [-0.5, 0.0]}
     color: [0.8, 0.5, 0.1, 1]
   - id: bracket2
     type: bracket
     shape: {kind: box, size: [0.12, 0.04, 0.08]}
-    at: {on: work_table, offset: [-0.1, 0.15]}
+    at: {on: work_table, offset: [-0.17, 0.0]}
     color: [0.8, 0.5, 0.1, 1]
   - id: bracket3
     type: bracket
     shape: {kind: box, size: [0.12, 0.04, 0.08]}
-    at: {on: work_table, offset: [0.15, 0.15]}
+    at: {on: work_table, offset: [0.17, 0.0]}
     color: [0.8, 0.5, 0.1, 1]
   - id: glue
     type: glue
     shape: {kind: cylinder, radius: 0.03, height: 0.15}
-    at: {on: work_table, offset: [0.35, -0.15]}
+    at: {on: work_table, offset: [0.5, 0.0]}
     color: [0.95, 0.95, 0.9, 1]
   - id: glass
     type: glass

@@ -205,6 +205,33 @@ def test_greg_on_a_surface_the_plan_gave_the_robot_is_a_deviation(server):
     assert out is not None and out.goals[-1].state.value == "achieved"
 
 
+def test_a_replan_waits_until_every_agent_stands_at_a_location(server):
+    """A deviation while the robot walks between two places (``isAt none``, a state the models of 9.6 do
+    not represent): the plan is asked once it has arrived, and the goal is not refused meanwhile."""
+    w = Brackets(server, follow=False)
+    w.goal()
+    w.run(10, until=lambda w: w.pm.goal.execution is not None and greg_node(w) is not None)
+    plan = w.pm.goal.execution.plan
+    target = sorted({n.parameters.get("surface") for s in plan.streams if s.agent == "robot" for n in s.nodes
+                     if n.task == "clean"} - {None})[0]
+    w.state[("greg", "isAt")] = target   # Greg cleans the robot's surface: a deviation
+    w.state[(target, "status")] = "cleaned"
+    w.pm.on_action(DetectedAction(action_id="greg-x", agent="greg", action="clean",
+                                  parameters={"agent": "greg", "surface": target},
+                                  postconditions=[Triple(subject=target, predicate="status", value="cleaned")]))
+    for _ in range(4):  # the robot is on its way
+        w.state[("robot", "isAt")] = "none"
+        out = w.tick()
+        assert not out.goals or out.goals[-1].state.value not in ("rejected", "failed"), out.goals[-1].reason
+    assert w.plans[-1].state is PlanState.REPLANNING and "greg did clean" in w.plans[-1].reason
+    w.state[("robot", "isAt")] = "table"  # arrived
+    w.tick()
+    assert w.plans[-1].state is PlanState.EXECUTING and w.plans[-1].revision > 0
+    w.follow = True
+    out = w.run(600)
+    assert out is not None and out.goals[-1].state.value == "achieved"
+
+
 def test_a_reissue_changes_the_next_actions(server):
     """Each re-issued plan asks something else next than what was left of the plan before it."""
     w = Brackets(server)
