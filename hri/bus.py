@@ -173,6 +173,20 @@ class Worker:
             self._q.put((_call, fn, args, 0))
 
     def _run(self) -> None:
+        import os
+
+        out = os.environ.get("HRI_WORKER_PROFILE")
+        if not out:
+            return self._loop()
+        import cProfile
+
+        prof = cProfile.Profile(time.thread_time)
+        try:
+            prof.runcall(self._loop)
+        finally:
+            prof.dump_stats(os.path.join(out, f"{self._thread.name}.{os.getpid()}.prof"))
+
+    def _loop(self) -> None:
         get = self._q.get
         stop = self._STOP
         while True:

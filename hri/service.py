@@ -116,6 +116,8 @@ class TickGate:
         """Resync clocks handled (the clock source re-sent a tick after a participant came back)."""
         self.late = 0
         """Real-time ticks handled before every live upstream had acked them (deadline or overtaken)."""
+        self._trace = _trace_file(service)
+        self._trace_rows: list[tuple] = []
         self._timer = _Deadline(bus, self.expire) if timer and getattr(bus, "worker", None) is not None else None
         bus.subscribe("clock", self._on_clock)
         # only the acks this gate can wait for: the router then sends it none of the others
@@ -135,6 +137,11 @@ class TickGate:
         """Stop the real-time deadline timer: no tick is handled by a deadline afterwards."""
         if self._timer is not None:
             self._timer.close()
+        if self._trace is not None and self._trace_rows:
+            import json
+            with open(self._trace, "w") as f:
+                json.dump(self._trace_rows, f)
+            self._trace_rows = []
 
     def _new_run(self, run_id: str) -> None:
         first = self.run_id is None
@@ -202,6 +209,8 @@ class TickGate:
             self._fire()
         self._participants(clock)
         self.pending = clock
+        if self._trace is not None:
+            self._t_clock = time.time()
         if clock.mode != "lockstep" and self._timer is not None and self.realtime_gate == "upstream":
             self._timer.arm(time.monotonic() + (self.deadline if self.deadline is not None else clock.dt), clock.tick)
         self._check()
@@ -276,12 +285,17 @@ class TickGate:
         set_tick = getattr(self.bus, "set_source_tick", None)
         if set_tick is not None:
             set_tick(self.source_tick(clock))
+        if self._trace is not None:
+            t_fire, c_fire = time.time(), time.process_time()
         try:
             self.on_tick(clock)
         except Exception:
             log.exception("%s: on_tick(%d) failed", self.service, clock.tick)
         self.last_done = clock.tick
         self._publish_ack(clock)
+        if self._trace is not None:
+            self._trace_rows.append((clock.tick, getattr(self, "_t_clock", 0.0), t_fire, time.time(),
+                                     time.process_time() - c_fire, time.process_time()))
         close = getattr(self.bus, "close_window", None)
         if close is not None:
             close()  # what was published for this tick is its output window (hri.rejoin)
@@ -290,6 +304,15 @@ class TickGate:
         if self.ack:  # real time too: the same-tick pipeline waits for upstream acks (issue 19.2)
             self.bus.publish("sync/ack/{service}", SyncAck(service=self.service, tick=clock.tick),
                              stamp=clock.time, service=self.service)
+
+
+def _trace_file(service: str) -> str | None:
+    """``HRI_TICK_TRACE=DIR``: each gate writes, at close, per tick (tick, clock arrived, fired,
+    acked, on_tick CPU s, process CPU s) to ``DIR/SERVICE.json`` (wall times ``time.time()``)."""
+    import os
+
+    d = os.environ.get("HRI_TICK_TRACE")
+    return os.path.join(d, f"{service}.json") if d else None
 
 
 class _Deadline:
