@@ -171,3 +171,56 @@ def applicable(domain: Domain, entities: Mapping[str, list[str]], human: str, st
     for name, (action, actor) in human_actions(domain, entities, human).items():
         out.extend(ground(name, action, actor, human, state, entities))
     return sorted(out, key=lambda g: g.id)
+
+
+def precondition_predicates(domain: Domain) -> frozenset[str] | None:
+    """Base predicates (the part before a ``:``) named by the preconditions of the domain's human
+    actions, ``not`` included; None when one of them is a variable.
+
+    :func:`applicable` reads only the facts of these predicates (a pattern matches a fact of its
+    own predicate, a pairwise one every fact of its base), so its answer is a function of them."""
+    out: set[str] = set()
+    for action in domain.actions.values():
+        if "human" not in action.agents:
+            continue
+        for c in action.preconditions:
+            pattern = c if isinstance(c, list) else getattr(c, "not_", None)
+            if pattern is None:
+                continue  # neq: compares bindings only
+            pred = pattern[1]
+            if not isinstance(pred, str) or logic.is_var(pred):
+                return None
+            out.add(pred.partition(":")[0])
+    return frozenset(out)
+
+
+class ApplicableCache:
+    """:func:`applicable` for one human, remembered per state restricted to
+    :func:`precondition_predicates` (in the state's order): a recognizer asks every tick with a
+    belief that rarely changes, and grounding the domain's actions is most of its tick (issue 19)."""
+
+    MAX_STATES = 256
+
+    def __init__(self, domain: Domain, entities: Mapping[str, list[str]], human: str) -> None:
+        self.domain = domain
+        self.entities = entities
+        self.human = human
+        self.relevant = precondition_predicates(domain)
+        self._memo: dict[tuple, list[GroundedAction]] = {}
+        self.hits = 0
+
+    def __call__(self, state: logic.State) -> list[GroundedAction]:
+        rel = self.relevant
+        if rel is None:
+            key = tuple(state.items())
+        else:
+            key = tuple(item for item in state.items() if item[0][1].partition(":")[0] in rel)
+        acts = self._memo.get(key)
+        if acts is None:
+            acts = applicable(self.domain, self.entities, self.human, state)
+            if len(self._memo) >= self.MAX_STATES:
+                self._memo.clear()
+            self._memo[key] = acts
+        else:
+            self.hits += 1
+        return list(acts)

@@ -39,9 +39,9 @@ from schemas.facts import Divergence
 from schemas.intentions import DivergentBeliefWarning, IntentionEstimate
 
 from .divergence import FoundBy, facts_signature, search, warning_text
-from .entities import GroundedAction, applicable
+from .entities import ApplicableCache, GroundedAction
 from .graph import ActionNode, GraphError, IntentionGraph, contexts_of, intention_nodes
-from .mdp import MDPCache
+from .mdp import HumanMDP, MDPCache
 from .observations import PART, PoseTracker, observation_kinds
 from .plan_intentions import CONTEXT as PLAN_CONTEXT
 from .plan_intentions import plan_node
@@ -114,6 +114,8 @@ class HumanRecognizer:
         self.robot = robot
         self.tracker = tracker
         self.mdps = mdps or MDPCache()
+        self._applicable = ApplicableCache(domain, self.entities, human)
+        self._mdp_of: dict[str, HumanMDP] = {}
         self.belief_source = belief_source
         self.use_intentions = use_intentions and bool(domain.intentions)
         self.settings = domain.recognition
@@ -278,7 +280,7 @@ class HumanRecognizer:
             state.update(self.perception)
         ctx = {k: v for k, v in contexts.items() if k in self.ctx_nodes}
         estimate = IntentionEstimate(human=self.human, belief_source=source, contexts=dict(ctx))
-        acts = applicable(self.domain, self.entities, self.human, state)
+        acts = self._applicable(state)
         if not acts:
             return StepResult(estimate)
         dists = {}
@@ -289,7 +291,7 @@ class HumanRecognizer:
         if domain_ints:
             mdp_state = {**state, **self.help} if self.help else state
             for node in domain_ints:
-                dists[node.name] = self.mdps.get(self.domain, node.name, self.human, self.entities).action_distribution(mdp_state, ids)
+                dists[node.name] = self._mdp(node.name).action_distribution(mdp_state, ids)
         int_nodes = list(domain_ints)
         ctx_nodes = self.ctx_nodes
         if plan_names:
@@ -342,6 +344,13 @@ class HumanRecognizer:
         return result
 
     # -- detection (4.2.4) --------------------------------------------------------------------
+    def _mdp(self, intention: str) -> HumanMDP:
+        """The MDP of ``intention`` for this human (looked up in the cache once)."""
+        mdp = self._mdp_of.get(intention)
+        if mdp is None:
+            mdp = self._mdp_of[intention] = self.mdps.get(self.domain, intention, self.human, self.entities)
+        return mdp
+
     def _part(self, g: GroundedAction):
         """Position of the body part the action's observations are about."""
         obs = self.domain.actions[g.name].observation
@@ -498,7 +507,7 @@ class HumanRecognizer:
         robot = self.belief(self.robot, now)
         if human is None or robot is None:
             return None
-        mdp = self.mdps.get(self.domain, intention, self.human, self.entities)
+        mdp = self._mdp(intention)
         report = search(mdp, action, human, robot, horizon=self.settings.horizon)
         if report is None:
             return None

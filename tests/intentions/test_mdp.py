@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from schemas.domain import Domain
-from services.intention_recognition.entities import EntityTable, applicable
+from services.intention_recognition.entities import ApplicableCache, EntityTable, applicable
 from services.intention_recognition.mdp import HumanMDP, ImpossibleIntention, MDPCache, relevant_predicates
 
 from _greg import HUMAN_BELIEF, ROBOT_BELIEF, domain, entities
@@ -189,3 +189,18 @@ def test_fast_groundings_equal_hri_logic():
                     for b in logic.groundings(action, st, ents, fixed={actor: human})}
             got = {tuple(str(b[f"${p}"]) for p in action.parameters) for b in bindings(action, st, ents, {actor: human})}
             assert got == want, name
+
+
+def test_applicable_cache_answers_as_applicable_and_ignores_other_predicates():
+    """The recognizer's memo of the applicable actions (issue 19): the same answer as
+    :func:`applicable` for every state, reused when only facts no precondition names changed."""
+    d, ents = domain(), entities()
+    cache = ApplicableCache(d, ents, "greg")
+    assert cache.relevant is not None and "isAt" in cache.relevant and "weather" not in cache.relevant
+    moved = {**HUMAN_BELIEF, ("greg", "isAt"): "table"}
+    for state in (HUMAN_BELIEF, ROBOT_BELIEF, moved, HUMAN_BELIEF, moved):
+        assert cache(state) == applicable(d, ents, "greg", state)
+    assert cache.hits == 2
+    other = {**moved, ("sky", "weather"): "rain"}
+    assert cache(other) == applicable(d, ents, "greg", other) and cache.hits == 3
+    assert cache(moved) is not cache(moved)  # a copy: the caller may change its list
