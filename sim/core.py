@@ -88,6 +88,19 @@ class Heard:
         return None
 
 
+
+def constructed(cls, fields: dict):
+    """``cls.model_construct(**fields)`` for ``fields`` that give every field of ``cls`` in order
+    (no validation, as ``model_construct``), without its per-field loop over defaults and
+    aliases: the perception frame builds five models per entity per tick (issue 19)."""
+    m = cls.__new__(cls)
+    _set = object.__setattr__
+    _set(m, "__dict__", fields)
+    _set(m, "__pydantic_fields_set__", set(fields))
+    _set(m, "__pydantic_extra__", None)
+    _set(m, "__pydantic_private__", None)
+    return m
+
 class Simulator:
     """One scenario, stepped by :meth:`step`; robot commands go in through :meth:`command`."""
 
@@ -346,19 +359,19 @@ class Simulator:
         return (p[0] + g(0, self.noise), p[1] + g(0, self.noise), p[2] + g(0, self.noise))
 
     def _entry(self, eid: str, kind: EntityKind, p, yaw: float = 0.0, quat=None, **extra) -> EntityState:
-        """One entry of the frame. Built with ``model_construct``: every field is produced here."""
+        """One entry of the frame. Built with :func:`constructed`: every field is produced here."""
         prev = self._prev.get(eid)
         p = (float(p[0]), float(p[1]), float(p[2]))
         vel = (0.0, 0.0, 0.0) if prev is None or self.tick == 0 else tuple((a - b) / self.dt for a, b in zip(p, prev))
         self._prev[eid] = p
         x, y, z = self._noisy(p)
         q = quat or quat_from_euler(0.0, 0.0, yaw)
-        pose_ = Pose.model_construct(position=V3.model_construct(x=x, y=y, z=z),
-                                     orientation=Quat.model_construct(x=q[0], y=q[1], z=q[2], w=q[3]))
-        fields = {"header": None, "id": eid, "kind": kind, "pose": pose_, "parent": extra.get("parent"),
-                  "part": extra.get("part"), "velocity": V3.model_construct(x=vel[0], y=vel[1], z=vel[2]),
-                  "attributes": extra.get("attributes", {}), "held_by": extra.get("held_by")}
-        return EntityState.model_construct(**fields)
+        pose_ = constructed(Pose, {"position": constructed(V3, {"x": x, "y": y, "z": z}),
+                                   "orientation": constructed(Quat, {"x": q[0], "y": q[1], "z": q[2], "w": q[3]})})
+        return constructed(EntityState, {
+            "header": None, "id": eid, "kind": kind, "pose": pose_, "parent": extra.get("parent"),
+            "part": extra.get("part"), "velocity": constructed(V3, {"x": vel[0], "y": vel[1], "z": vel[2]}),
+            "attributes": extra.get("attributes", {}), "held_by": extra.get("held_by")})
 
     def _frame(self, k: int) -> EntityFrame:
         ents: list[EntityState] = []

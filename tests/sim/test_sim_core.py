@@ -336,3 +336,23 @@ def test_look_at_turns_the_head_while_the_base_moves(robot):
     assert CommandState.SUCCEEDED in mine and CommandState.CANCELLED not in mine
     assert any(s.command_id == move and s.command_state is CommandState.SUCCEEDED for s in states)
     assert states[-1].head_target == "ball" and states[-1].head_command_id == look
+
+
+def test_constructed_is_model_construct():
+    """The perception frame's fast constructor (issue 19) builds what ``model_construct`` builds."""
+    from schemas.base import Pose, Quat, Vec3
+    from schemas.enums import EntityKind
+    from schemas.perception import EntityState
+    from sim.core import constructed
+
+    def make(build):
+        pose = build(Pose, {"position": build(Vec3, {"x": 1.0, "y": 2.0, "z": 0.5}),
+                            "orientation": build(Quat, {"x": 0.0, "y": 0.0, "z": 0.6, "w": 0.8})})
+        return build(EntityState, {"header": None, "id": "cup", "kind": EntityKind.OBJECT, "pose": pose, "parent": None,
+                                   "part": None, "velocity": build(Vec3, {"x": 0.1, "y": 0.0, "z": 0.0}),
+                                   "attributes": {"isOpen": True}, "held_by": "greg"})
+
+    fast, slow = make(constructed), make(lambda cls, d: cls.model_construct(**d))
+    assert fast == slow and fast.model_fields_set == slow.model_fields_set
+    assert fast.model_dump_json() == slow.model_dump_json()
+    assert EntityState.model_validate_json(fast.model_dump_json()) == slow
