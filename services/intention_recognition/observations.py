@@ -53,10 +53,11 @@ class PoseTracker:
         self.rest: dict[str, float] = {}
 
     def state(self) -> dict:
-        """Poses and distance histories, JSON-able, for a restart (issue 18.2)."""
+        """Poses and distance histories, JSON-able, for a restart (issue 18.2); a history's entries
+        stay (time, distance) tuples, which JSON writes as the lists :meth:`restore` reads."""
         return {"time": self.time, "poses": {k: list(v) for k, v in self.poses.items()},
                 "flat": sorted(self.flat), "rest": dict(self.rest),
-                "history": [[a, b, [list(x) for x in h]] for (a, b), h in self.history.items()]}
+                "history": [[a, b, list(h)] for (a, b), h in self.history.items()]}
 
     def restore(self, state: dict) -> None:
         self.time = float(state.get("time", 0.0))

@@ -146,6 +146,7 @@ class HumanRecognizer:
         self.graph: IntentionGraph | None = None
         self.graph_key: tuple | None = None
         self.graph_builds = 0
+        self._key_json: tuple | None = None
         self.armed: dict[str, tuple[GroundedAction, float]] = {}
         self.blocked: dict[str, tuple[float, float, float]] = {}
         self.reaching: set[str] = set()
@@ -175,13 +176,20 @@ class HumanRecognizer:
             "counter": self.counter, "present": self.present, "in_plan": self.in_plan,
             "warned": sorted(warned, key=repr),
             "pending": [[[list(x) for x in p.postconditions], p.until] for p in self.pending],
-            "graph_key": _lists(self.graph_key),
+            "graph_key": self._graph_key_json(),
             "armed": [[aid, action(g), t] for aid, (g, t) in self.armed.items()],
             "blocked": [[aid, list(p)] for aid, p in self.blocked.items()],
             "reaching": sorted(self.reaching),
             "selected_at": dict(self.selected_at),
             "last_detected": list(self.last_detected) if self.last_detected else None,
         }
+
+    def _graph_key_json(self) -> list | None:
+        """``graph_key`` as nested lists, converted once per key (the state is saved every tick)."""
+        memo = self._key_json
+        if memo is None or memo[0] is not self.graph_key:
+            memo = self._key_json = (self.graph_key, _lists(self.graph_key))
+        return memo[1]
 
     def restore(self, state: dict) -> None:
         def action(a: list) -> GroundedAction:
