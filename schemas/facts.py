@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import operator
+from functools import partial
+
 from pydantic import BaseModel, ConfigDict, Field
 
 from .base import Message
@@ -13,20 +16,12 @@ Value = bool | float | str
 UNKNOWN = "unknown"
 
 
-def _is_robot(v: object) -> bool:
-    return v == "robot"
-
-
-def _is_fully(v: object) -> bool:
-    return v is Observability.FULLY
-
-
-def _is_one(v: object) -> bool:
-    return v == 1.0
-
-
-def _is_none(v: object) -> bool:
-    return v is None
+# ``exclude_if`` tests, called for every fact serialized: C callables (``partial`` of an
+# ``operator`` function) cost a quarter less than Python functions (issue 19).
+_is_robot = partial(operator.eq, "robot")
+_is_fully = partial(operator.is_, Observability.FULLY)
+_is_one = partial(operator.eq, 1.0)
+_is_none = partial(operator.is_, None)
 
 
 class Fact(BaseModel):
