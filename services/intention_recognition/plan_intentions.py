@@ -111,6 +111,19 @@ def tree_names(htn) -> list[tuple[str, str | None]]:
     return out
 
 
+def _mean(dists: Sequence[Mapping[str, float] | None]) -> dict[str, float] | None:
+    """The mean of the distributions that exist (None if none does), renormalised."""
+    got = [d for d in dists if d is not None]
+    if not got:
+        return None
+    out: dict[str, float] = {}
+    for d in got:
+        for a, p in d.items():
+            out[a] = out.get(a, 0.0) + p / len(got)
+    total = sum(out.values())
+    return {a: p / total for a, p in out.items()} if total > 0 else None
+
+
 def model_state(state: Mapping[tuple[str, str], object], aliases: Mapping[str, str]) -> dict[tuple[str, str], str]:
     """A belief state as the MAMDP's real state: values as strings (booleans lower case), subjects
     renamed by the model file's ``aliases`` (``reasoning.mamdp.interface.real_state``)."""
@@ -241,13 +254,49 @@ class PlanModels:
 
     def distributions(self, state: Mapping, human: str, ids: Sequence[str]) -> dict[str, dict[str, float] | None]:
         """``P(a | I)`` over the action nodes ``ids`` for every plan intention of the plan (None: the model
-        cannot score this state). Empty while the models are not solved or no MAMDP plan runs."""
+        cannot score this state). Empty while the models are not solved or no MAMDP plan runs.
+
+        Where ``human``'s belief puts another agent of the plan at no place of the models (he last saw
+        the robot walking, and has not seen it arrive; or it is walking now), the answer is the mean
+        over that agent's places (:meth:`placed`)."""
         if not self.ready or not self._tree:
             return {}
         real = model_state(state, self.planner.library.aliases)
         key = (tuple(sorted(real.items())), human, tuple(ids), tuple(self.names))
         if key in self._memo:
             return self._memo[key]
+        variants = self.placed(real, human)
+        if len(variants) == 1:
+            out = self._distributions(variants[0], human, ids)
+        else:
+            outs = [self._distributions(v, human, ids) for v in variants]
+            out = {n: _mean([o[n] for o in outs]) for n in self.names}
+        if len(self._memo) > 256:
+            self._memo.clear()
+        self._memo[key] = out
+        return out
+
+    def placed(self, real: Mapping, human: str) -> list[dict]:
+        """``real`` with every *other* agent of the plan at a place of the models.
+
+        *Beyond the thesis* (9.6's models have an agent at one of four locations, nothing in between):
+        an agent whose place in ``human``'s belief is none of the models' values, because he did not see
+        it arrive or it is on its way, is at each of the models' locations with equal probability, a
+        uniform belief over what the models can represent; the plan intentions' scores are then the
+        mean over those states (the robot's place changes little of what *his* part is). ``[real]``
+        when every other agent is at a location of the models."""
+        out = [dict(real)]
+        for agent in self._agents:
+            if agent == human:
+                continue
+            var = self._place_variable(agent)
+            place = real.get((agent, "isAt"))
+            if var is None or place is None or str(place) in var.by_real:
+                continue
+            out = [{**st, (agent, "isAt"): loc} for st in out for loc in sorted(var.domain)]
+        return out
+
+    def _distributions(self, real: Mapping, human: str, ids: Sequence[str]) -> dict[str, dict[str, float] | None]:
         out: dict[str, dict[str, float] | None] = {n: None for n in self.names}
         back = self.ways_back(real, human)
         if back is not None:  # away from the models' locations: his way back into the task (module docstring)
@@ -255,7 +304,6 @@ class PlanModels:
                 best = min(q.values(), default=float("inf"))
                 d = {f"{human}.move.{loc}": 1.0 for loc, c in q.items() if c <= best + 1e-9} if math.isfinite(best) else None
                 out[name] = None if d is None else self.on_actions(d, ids)
-            self._memo[key] = out
             return out
         bounds = self.bounds(real)
         memo: dict = {}
@@ -265,9 +313,6 @@ class PlanModels:
             except ModelError:
                 d = None
             out[name] = None if d is None else self.on_actions(d, ids)
-        if len(self._memo) > 256:
-            self._memo.clear()
-        self._memo[key] = out
         return out
 
     def ways_back(self, real: Mapping, human: str) -> dict[str, dict[str, float]] | None:
@@ -315,12 +360,22 @@ class PlanModels:
         key = ("progress", tuple(sorted(real.items())), tuple(self.names), human)
         if key in self._memo:
             return self._memo[key]
+        variants = self.placed(real, human)
+        if len(variants) > 1:  # another agent at no place of the models: the mean over its places (placed)
+            got = [self._progress(v, human) for v in variants]
+            lengths = {n: sum(g[0][n] for g in got) / len(got) for n in self.names if all(n in g[0] for g in got)}
+            done = [n for n in self.names if all(n in g[1] for g in got)]
+        else:
+            lengths, done = self._progress(real, human)
+        self._memo[key] = (lengths, done)
+        return lengths, done
+
+    def _progress(self, real: Mapping, human: str) -> tuple[dict[str, float], list[str]]:
         lengths: dict[str, float] = {}
         done: list[str] = []
         back = self.ways_back(real, human)
         if back is not None:  # away: the way back, then the task (none is completed there)
             lengths = {n: min(q.values()) for n, q in back.items() if q}
-            self._memo[key] = (lengths, done)
             return lengths, done
         for name, bound in self.bounds(real).items():
             try:
@@ -334,7 +389,6 @@ class PlanModels:
             length = expected_length(bound, real)
             if math.isfinite(length):
                 lengths[name] = length
-        self._memo[key] = (lengths, done)
         return lengths, done
 
     @staticmethod

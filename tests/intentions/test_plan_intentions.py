@@ -257,3 +257,22 @@ agents:
     assert rec.plan_models is None and not rec.in_plan, "replanned without him: his graph is his own again"
     pm.publish("plans/current", plan.model_copy(update=dict(state=PlanState.SUCCEEDED)))
     assert rec.plan_models is None and svc.plan_models.names == []
+
+
+@pytest.mark.slow
+def test_the_robot_at_no_place_of_the_models_still_scores_his_part(running):
+    """Greg at surface2 with the glue and bracket2, not having seen the robot arrive (his belief: the robot
+    `isAt none`, which 9.6's models cannot represent). His part, clean(greg,surface2), must still be
+    explained by the plan (the mean over the robot's places, PlanModels.placed), not by nothing."""
+    state = {**BELIEF, ("greg", "isAt"): "surface2", ("glue", "isAt"): "greg", ("bracket2", "isAt"): "greg",
+             ("bracket1", "isAt"): "robot", ("robot", "isAt"): "none"}
+    real = model_state(state, running.planner.library.aliases)
+    assert len(running.placed(real, "greg")) == 4, "the robot at each of the four locations"
+    ids = [a.id for a in applicable(DOMAIN, greg(running).rec.entities, "greg", state)]
+    assert "clean(greg,surface2)" in ids
+    dists = running.distributions(state, "greg", ids)
+    scored = {n: d for n, d in dists.items() if d is not None}
+    assert scored, "no plan intention explains him while he does his part"
+    assert max(d["clean(greg,surface2)"] for d in scored.values()) > 0.5
+    lengths, _ = running.progress(state, "greg")
+    assert running.names[0] in lengths and lengths[running.names[0]] > 0
