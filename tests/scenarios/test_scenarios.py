@@ -25,12 +25,6 @@ pytestmark = [pytest.mark.slow, pytest.mark.integration]
 
 KNOWN_FAILING: dict[str, dict[str, str]] = {
     # scenario -> {expectation name: why it fails today}; see the issue notes and docs/intentions.md.
-    "brackets_together": {
-        name: "since the plan intentions entered Greg's Intention Graph (03aae52), intention recognition "
-              "publishes none of his actions after his take of the glue in this scene (his nodes succeed "
-              "from the facts); his fix node then times out and the robot replans (docs/mamdp.md)"
-        for name in ("Greg's fix is inferred by intention recognition", "Greg's glue is inferred",
-                     "no replan: the plan is followed until the goal is achieved (re-issues of the policy only)")},
 }
 
 
