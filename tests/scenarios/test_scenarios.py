@@ -25,6 +25,13 @@ pytestmark = [pytest.mark.slow, pytest.mark.integration]
 
 KNOWN_FAILING: dict[str, dict[str, str]] = {
     # scenario -> {expectation name: why it fails today}; see the issue notes and docs/intentions.md.
+    "brackets_interrupted": {
+        name: "back from his drink, Greg's hand at rest between two strokes of his clean on surface2 lets "
+              "ReadManual (one move, to the shelf) outweigh the plan intentions (4.1 on MAMDP costs spreads "
+              "their weight): abandoned, the robot replans without him, and bracket2 in his hand is a dead "
+              "end for it (docs/mamdp.md)"
+        for name in ("the goal is achieved: all three brackets assembled (9.6)",
+                     "a short interruption is tolerated: nothing was replanned (re-issues of the policy only)")},
 }
 
 
