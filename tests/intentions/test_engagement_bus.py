@@ -17,7 +17,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "mamdp"))
 
-from _brackets import start_state  # noqa: E402
+from _brackets import effects, start_state  # noqa: E402
 from _bus_run import BusGregRun  # noqa: E402
 
 from hri.bus import FakeBus, FakeNetwork  # noqa: E402
@@ -48,23 +48,6 @@ agents:
   humans:
     - {id: greg, start: {position: [4.0, 3.7], yaw: -1.57}}
 """
-
-
-def effects(state, task, p):
-    """The brackets domain's postconditions of a robot task (sim/domains/brackets.yaml)."""
-    a = p["agent"]
-    if task == "move":
-        return [(a, "isAt", p["location"])]
-    if task == "take":
-        return [(p["object"], "isAt", a)]
-    if task in ("clean", "glue"):
-        return [(p["surface"], "status", "cleaned" if task == "clean" else "glued")]
-    if task == "fix":
-        where = state[(a, "isAt")]
-        return [(where, "status", "completed"), (p["bracket"], "isAt", where)]
-    if task == "give":
-        return [(p["object"], "isAt", p["receiver"])]
-    raise AssertionError(task)
 
 
 class Workshop:

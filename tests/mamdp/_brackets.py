@@ -16,3 +16,21 @@ def start_state(n_brackets: int = 3, **changes) -> dict:
         subject, attribute = k.split("__")
         s[(subject, attribute)] = v
     return s
+
+
+def effects(state: dict, task: str, p: dict) -> list[tuple[str, str, str]]:
+    """The brackets domain's postconditions (sim/domains/brackets.yaml) of a plan node ``task(p)``,
+    done in ``state`` (a fix leaves the bracket where its agent stands)."""
+    a = p["agent"]
+    if task == "move":
+        return [(a, "isAt", p["location"])]
+    if task == "take":
+        return [(p["object"], "isAt", a)]
+    if task in ("clean", "glue"):
+        return [(p["surface"], "status", "cleaned" if task == "clean" else "glued")]
+    if task == "fix":
+        where = state[(a, "isAt")]
+        return [(where, "status", "completed"), (p["bracket"], "isAt", where)]
+    if task == "give":
+        return [(p["object"], "isAt", p["receiver"])]
+    raise AssertionError(task)

@@ -22,7 +22,7 @@ from services.plan_management.manager import PlanManager
 from services.plan_management.planners import PlannerServer
 from sim.loader import load_domain
 
-from _brackets import start_state
+from _brackets import effects, start_state
 
 BASE, DOMAIN_PATH = load_domain("brackets")
 DOMAIN = BASE.model_copy(update=dict(intentions={
@@ -38,25 +38,6 @@ def server(full_planner):
     s = PlannerServer("mamdp")
     s.planners["mamdp"].interface._planners[("brackets", "assemble_all_brackets")] = full_planner
     return s
-
-
-def effects(state: dict, task: str, p: dict) -> list[tuple[str, str, str]]:
-    """The brackets domain's postconditions (sim/domains/brackets.yaml) of a node."""
-    a = p["agent"]
-    if task == "move":
-        return [(a, "isAt", p["location"])]
-    if task == "take":
-        return [(p["object"], "isAt", a)]
-    if task == "clean":
-        return [(p["surface"], "status", "cleaned")]
-    if task == "glue":
-        return [(p["surface"], "status", "glued")]
-    if task == "fix":
-        where = state[(a, "isAt")]
-        return [(where, "status", "completed"), (p["bracket"], "isAt", where)]
-    if task == "give":
-        return [(p["object"], "isAt", p["receiver"])]
-    raise AssertionError(task)
 
 
 class Brackets:

@@ -26,6 +26,8 @@ import pytest
 from hri.router import free_port, wait_for_port, wait_until
 from hri.settings import load
 
+from _brackets import effects
+
 pytestmark = [pytest.mark.slow, pytest.mark.integration]
 
 SCENARIO = """name: brackets_process_test
@@ -37,22 +39,6 @@ agents:
   humans:
     - {id: greg, start: {position: [4.0, 4.0], yaw: -1.5708}}
 """
-
-
-def effects(state, task, p):
-    a = p["agent"]
-    if task == "move":
-        return [(a, "isAt", p["location"])]
-    if task == "take":
-        return [(p["object"], "isAt", a)]
-    if task in ("clean", "glue"):
-        return [(p["surface"], "status", "cleaned" if task == "clean" else "glued")]
-    if task == "fix":
-        where = state[(a, "isAt")]
-        return [(where, "status", "completed"), (p["bracket"], "isAt", where)]
-    if task == "give":
-        return [(p["object"], "isAt", p["receiver"])]
-    raise AssertionError(task)
 
 
 @pytest.mark.parametrize("changes,delay", [
