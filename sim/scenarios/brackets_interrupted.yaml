@@ -20,9 +20,6 @@ agents:
     - id: greg
       reach: 1.0   # the arm with a bend of the torso, as in brackets_together
       start: {position: [4.4, 2.2], yaw: 1.5708}   # at the table, its south side
-allowed_problems:
-  - match: "wait_until\\) failed"
-    reason: "known gap (KNOWN_FAILING in tests/scenarios/test_scenarios.py, docs/mamdp.md): back from his drink, Greg's hand at rest between two strokes of his clean is read as ReadManual, the robot replans without him and his bracket is a dead end; remove with that entry"
 timeline:
   - {do: goal, id: brackets, name: assemble_brackets}
   - {agent: greg, do: follow_plan, delay: 0.5, nodes: 1, timeout: 60}
