@@ -104,13 +104,17 @@ def test_recording_stays_complete_for_the_others_while_a_service_restarts(router
     assert alive_events(rec, "flaky") == [True, False, True, False]
 
 
-def test_hri_record_runs_for_a_duration(router, tmp_path):
+def test_hri_record_runs_for_a_duration(router, bus_of, tmp_path):
+    """`hri record --duration` stops by itself, the file complete. The recorder is waited for by its
+    liveliness, not a sleep (a loaded machine took more than 1.5 s to start it and the first messages
+    were lost), and the duration leaves room for the publisher's own start under load."""
     out = tmp_path / "cli.mcap"
-    proc = router.spawn("record", str(out), "--duration", "4", name="record")
-    time.sleep(1.5)
+    proc = router.spawn("record", str(out), "--duration", "20", name="record")
+    router.wait_alive(bus_of("probe"), {"recorder"})
     pub = publisher(router, "cli_pub", 100, 200)
     assert pub.wait(60) == 0
-    proc.popen.wait(timeout=30)
+    assert proc.popen.poll() is None, "stopped before its duration"
+    proc.popen.wait(timeout=60)
     assert proc.popen.returncode == 0, proc.output()
     rec = Recording(out)
     assert rec.status == "complete" and labels(rec, "cli_pub_") == [f"cli_pub_{i}" for i in range(100)]
